@@ -1,0 +1,87 @@
+//! The extension point: a contact law is one part of a stack.
+//!
+//! A stack is a tuple of laws evaluated in order; each reads what the laws
+//! before it wrote into [`ContactContext::forces`] (the tangential law reads
+//! the friction load that the normal and cohesion laws set). Tuples are
+//! monomorphised, so a stack costs no dynamic dispatch per contact.
+
+use crate::constants::PairConstants;
+use crate::context::ContactContext;
+
+/// One physical effect at a contact.
+pub trait ContactLaw: Send + Sync {
+    /// The largest gap (m, ≥ 0) at which this law still acts between two
+    /// partners of effective radius `r_eff` and these pair constants. The
+    /// engine's broad phase finds pairs up to this gap; a liquid bridge
+    /// returns its rupture distance. Default: 0 (acts only in contact).
+    fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
+        let _ = (pair, r_eff);
+        0.0
+    }
+
+    /// Adds this law's forces to `ctx.forces`, updating `ctx.history`.
+    fn evaluate(&self, ctx: &mut ContactContext<'_>);
+}
+
+impl ContactLaw for () {
+    #[inline]
+    fn evaluate(&self, _ctx: &mut ContactContext<'_>) {}
+}
+
+macro_rules! tuple_law {
+    ($($name:ident),+) => {
+        impl<$($name: ContactLaw),+> ContactLaw for ($($name,)+) {
+            fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
+                #[allow(non_snake_case)]
+                let ($($name,)+) = self;
+                let mut g = 0.0f64;
+                $( g = g.max($name.max_gap(pair, r_eff)); )+
+                g
+            }
+
+            #[inline]
+            fn evaluate(&self, ctx: &mut ContactContext<'_>) {
+                #[allow(non_snake_case)]
+                let ($($name,)+) = self;
+                $( $name.evaluate(ctx); )+
+            }
+        }
+    };
+}
+
+tuple_law!(A);
+tuple_law!(A, B);
+tuple_law!(A, B, C);
+tuple_law!(A, B, C, D);
+tuple_law!(A, B, C, D, E);
+tuple_law!(A, B, C, D, E, F);
+tuple_law!(A, B, C, D, E, F, G);
+tuple_law!(A, B, C, D, E, F, G, H);
+
+impl<L: ContactLaw + ?Sized> ContactLaw for &L {
+    fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
+        (**self).max_gap(pair, r_eff)
+    }
+    #[inline]
+    fn evaluate(&self, ctx: &mut ContactContext<'_>) {
+        (**self).evaluate(ctx)
+    }
+}
+
+/// Evaluates `law` for one pair and returns the forces it produced.
+///
+/// The engine's contact loop and the tests both go through this function,
+/// so what is tested is what runs.
+#[inline]
+pub fn evaluate<L: ContactLaw + ?Sized>(
+    law: &L,
+    pair: &PairConstants,
+    geometry: crate::ContactGeometry,
+    kinematics: crate::ContactKinematics,
+    dt: f64,
+    history: &mut crate::ContactHistory,
+) -> crate::ContactForces {
+    let mut ctx = ContactContext { pair, geometry, kinematics, dt, history, forces: Default::default() };
+    law.evaluate(&mut ctx);
+    ctx.forces
+}

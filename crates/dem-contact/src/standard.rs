@@ -1,0 +1,48 @@
+//! The standard stack: Hertz-Mindlin (no slip) + JKR + rolling resistance.
+
+use serde::{Deserialize, Serialize};
+
+use crate::constants::PairConstants;
+use crate::context::ContactContext;
+use crate::hertz::HertzNormal;
+use crate::jkr::Jkr;
+use crate::law::ContactLaw;
+use crate::mindlin::MindlinTangential;
+use crate::rolling::RollingResistance;
+
+/// EDEM's "Hertz-Mindlin with JKR Cohesion" plus a rolling model, as one
+/// serde-configurable law.
+///
+/// It evaluates `(HertzNormal, Jkr, MindlinTangential, RollingResistance)`
+/// in that order. Cohesion is off for a material pair whose surface energy
+/// is zero. Downstream crates extend it by stacking:
+/// `(HertzMindlinJkr, MyEffect)` is itself a [`ContactLaw`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HertzMindlinJkr {
+    /// JKR options. Default: EDEM's friction load.
+    pub jkr: Jkr,
+    /// Rolling resistance. Default: EDEM's constant directional torque.
+    pub rolling: RollingResistance,
+}
+
+impl HertzMindlinJkr {
+    /// Checks the model's own parameters.
+    pub fn validate(&self) -> Result<(), crate::ContactError> {
+        self.rolling.validate()
+    }
+}
+
+impl ContactLaw for HertzMindlinJkr {
+    fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
+        self.jkr.max_gap(pair, r_eff)
+    }
+
+    #[inline]
+    fn evaluate(&self, ctx: &mut ContactContext<'_>) {
+        HertzNormal.evaluate(ctx);
+        self.jkr.evaluate(ctx);
+        MindlinTangential.evaluate(ctx);
+        self.rolling.evaluate(ctx);
+    }
+}

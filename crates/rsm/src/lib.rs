@@ -1,0 +1,1 @@
+//! Response surfaces: least squares, ANOVA, model reduction (grows in issue 4).
