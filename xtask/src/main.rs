@@ -1,2 +1,27 @@
-//! `cargo xtask`: the project's commands. Glue only; the logic lives in the library crates.
-fn main() {}
+//! `cargo xtask`: the project's commands. Glue only; the logic lives in the
+//! library crates.
+
+use anyhow::bail;
+use clap::{Parser, Subcommand};
+
+/// Project commands.
+#[derive(Parser)]
+#[command(name = "xtask", about = "wet-soil-dem project commands")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Calibrate the soil model to the measured angle of repose (issue 6).
+    Calibrate,
+}
+
+fn main() -> anyhow::Result<()> {
+    match Cli::parse().command {
+        Command::Calibrate => {
+            bail!("`calibrate` is not built yet: it needs the engine, scenarios and rsm crates (issues 3-6)")
+        }
+    }
+}

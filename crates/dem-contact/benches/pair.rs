@@ -1,1 +1,47 @@
-fn main() {}
+//! Criterion benches: one full Hertz-Mindlin + JKR + rolling pair evaluation,
+//! and the JKR contact-radius solve on its own.
+#![allow(missing_docs)] // criterion_group! generates undocumented items.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use dem_contact::*;
+
+fn pair(gamma: f64) -> PairConstants {
+    let c = PairCoefficients { surface_energy: gamma, ..Default::default() };
+    PairConstants::new(&Material::default(), &Material::default(), &c).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let r = 2.5e-3;
+    let m = 4.0 / 3.0 * std::f64::consts::PI * r * r * r * 1661.0;
+    let deltas: Vec<f64> = (0..64).map(|i| -2e-6 + i as f64 * 1e-6).collect();
+    let kin = ContactKinematics { v_rel: Vec3::new(0.01, 0.02, -0.03), omega_rel: Vec3::new(1.0, -2.0, 0.5) };
+    for (name, gamma) in [("hertz_mindlin_rolling", 0.0), ("hertz_mindlin_jkr_rolling", 1.5)] {
+        let p = pair(gamma);
+        let law = HertzMindlinJkr::default();
+        let mut hist = vec![ContactHistory { flags: FLAG_JKR_BONDED, ..Default::default() }; deltas.len()];
+        c.bench_function(&format!("{name}_per_contact_x64"), |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for (d, h) in deltas.iter().zip(hist.iter_mut()) {
+                    let g = ContactGeometry::new(*d, Vec3::z(), r, r, m, m);
+                    let f = evaluate(&law, &p, g, kin, 2e-5, h);
+                    acc += f.normal_total() + f.tangential.x + f.torque_i.y;
+                }
+                black_box(acc)
+            })
+        });
+    }
+    let p = pair(1.5);
+    c.bench_function("jkr_contact_radius_x64", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for d in &deltas {
+                acc += jkr::contact_radius(&p, black_box(r / 2.0), *d);
+            }
+            black_box(acc)
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
