@@ -1,5 +1,7 @@
 //! `cargo xtask`: the project's commands. Glue only; the logic lives in the
-//! library crates.
+//! library crates. One module per command.
+
+mod bench_bed;
 
 use anyhow::bail;
 use clap::{Parser, Subcommand};
@@ -16,12 +18,15 @@ struct Cli {
 enum Command {
     /// Calibrate the soil model to the measured angle of repose (issue 6).
     Calibrate,
+    /// The bed benchmark of shared/bench/bed.md; prints one JSON object.
+    BenchBed(bench_bed::BenchBed),
 }
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::Calibrate => {
-            bail!("`calibrate` is not built yet: it needs the engine, scenarios and rsm crates (issues 3-6)")
+            bail!("`calibrate` is not built yet: it needs the scenarios and rsm crates (issues 4-6)")
         }
+        Command::BenchBed(args) => bench_bed::run(args),
     }
 }

@@ -1,1 +1,58 @@
-//! Particles, broad phase, integrator and walls: the DEM engine (grows in issue 3).
+//! A fast, deterministic DEM engine for spheres.
+//!
+//! The engine owns particles (structure-of-arrays, [`Particles`]), walls
+//! (planes and triangle meshes with prescribed motion, [`Wall`]) and a
+//! contact law from `dem-contact` (any [`dem_contact::ContactLaw`], by
+//! default [`dem_contact::HertzMindlinJkr`]), and steps them with velocity
+//! Verlet.
+//!
+//! # The key design decision: determinism without locks
+//!
+//! Results must be bitwise identical for any thread count. The pair loop
+//! therefore never reduces floating-point sums in an order that depends on
+//! scheduling: particles are sorted by grid cell, split into blocks whose
+//! size depends only on the data, and each block's pairs are evaluated by
+//! one task that writes only into its own and the next block; even blocks
+//! run in parallel, then odd ones (see `forces.rs`). Newton's third law is
+//! exact, because j receives the negation of the number i receives.
+//!
+//! # Broad phase
+//!
+//! A uniform grid ([`Grid`]) with cells as wide as the largest interaction
+//! range feeds a Verlet neighbour list ([`NeighborList`]) with a skin;
+//! the list is rebuilt only when something moved more than half the skin,
+//! and carries each pair's contact history across rebuilds. The range comes
+//! from the law ([`dem_contact::ContactLaw::max_gap`]), so effects that
+//! attract across a gap are found too.
+
+pub mod bench_bed;
+mod checkpoint;
+mod config;
+mod domain;
+mod error;
+mod forces;
+mod grid;
+mod history_serde;
+pub mod insertion;
+mod materials;
+mod neighbor;
+pub mod observe;
+mod particles;
+mod rng;
+mod simulation;
+pub mod vtk;
+mod wall_contacts;
+pub mod walls;
+
+pub use config::{Region, SimConfig};
+pub use domain::Domain;
+pub use error::EngineError;
+pub use grid::Grid;
+pub use materials::{MaterialTable, PairMatrix};
+pub use neighbor::NeighborList;
+pub use particles::{ParticleSpec, Particles};
+pub use rng::Rng;
+pub use simulation::Simulation;
+pub use walls::{Wall, WallLoad, WallMotion, WallShape};
+
+pub use dem_contact;

@@ -1,0 +1,146 @@
+//! The bed benchmark of `shared/bench/bed.md`, shared by `cargo xtask
+//! bench-bed` and the criterion benches.
+
+use std::time::Instant;
+
+use dem_contact::{HertzMindlinJkr, Material, PairCoefficients, RollingResistance, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::config::SimConfig;
+use crate::domain::Domain;
+use crate::error::EngineError;
+use crate::insertion::Lattice;
+use crate::materials::MaterialTable;
+use crate::observe::coordination_number;
+use crate::simulation::Simulation;
+use crate::walls::Wall;
+
+/// Lattice spacing of the bed (m).
+pub const SPACING: f64 = 0.0052;
+
+/// Which contact law the bed uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BedModel {
+    /// Hertz-Mindlin, e = 0.3, μ = 0.3, no rolling resistance, no cohesion.
+    Hertz,
+    /// The same plus JKR with γ = 3 J/m².
+    Jkr,
+}
+
+/// The bed of `n × n × n` particles, walls and floor, ready to run.
+pub fn build_bed(n: usize, model: BedModel) -> Result<Simulation<HertzMindlinJkr>, EngineError> {
+    let l = n as f64 * SPACING;
+    let soil = Material { shear_modulus: 1.2e6, poisson_ratio: 0.2, density: 1661.0 };
+    let gamma = match model {
+        BedModel::Hertz => 0.0,
+        BedModel::Jkr => 3.0,
+    };
+    let pair = PairCoefficients {
+        restitution: 0.3,
+        static_friction: 0.3,
+        rolling_friction: 0.0,
+        surface_energy: gamma,
+    };
+    let config = SimConfig {
+        domain: Domain {
+            min: [-0.001, -0.001, -0.001],
+            max: [l + 0.001, l + 0.001, 1.5 * l],
+            periodic: [false; 3],
+        },
+        time_step: Some(2e-5),
+        skin: Some(0.001),
+        // The jitter makes lattice neighbours overlap by up to 0.8 mm; the
+        // definition accepts that (they push apart in the first steps).
+        max_initial_overlap: 0.5,
+        ..SimConfig::default()
+    };
+    let law = HertzMindlinJkr { rolling: RollingResistance::None, ..Default::default() };
+    let mut sim = Simulation::new(config, law, MaterialTable::single(soil, pair))?;
+    let lattice = Lattice {
+        origin: [SPACING / 2.0; 3],
+        spacing: SPACING,
+        counts: [n; 3],
+        radius: 0.0025,
+        material: 0,
+        jitter: [0.0005, 0.0005, 0.0],
+        seed: 4928459,
+    };
+    sim.add_particles(&lattice.generate())?;
+    sim.add_wall(Wall::plane("x-min", Vec3::zeros(), Vec3::x(), 0))?;
+    sim.add_wall(Wall::plane("x-max", Vec3::new(l, 0.0, 0.0), -Vec3::x(), 0))?;
+    sim.add_wall(Wall::plane("y-min", Vec3::zeros(), Vec3::y(), 0))?;
+    sim.add_wall(Wall::plane("y-max", Vec3::new(0.0, l, 0.0), -Vec3::y(), 0))?;
+    sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0))?;
+    Ok(sim)
+}
+
+/// The figures `bench-bed` prints (`peak_rss_bytes` is filled by the caller).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct BedReport {
+    /// Particles.
+    pub particles: usize,
+    /// Timed steps.
+    pub steps: u64,
+    /// Threads in the pool.
+    pub threads: usize,
+    /// `hertz` or `jkr`.
+    pub model: BedModel,
+    /// Wall-clock seconds of the timed steps.
+    pub seconds: f64,
+    /// Particles × steps / seconds.
+    pub particle_steps_per_s: f64,
+    /// Mean particle-particle contacts per particle at the end.
+    pub contacts_per_particle: f64,
+    /// Kinetic energy at the end (J).
+    pub kinetic_energy: f64,
+    /// Peak resident memory of the process (bytes), if known.
+    pub peak_rss_bytes: Option<u64>,
+    /// FNV-1a hash of every particle's position and velocity bits, in id order.
+    pub state_hash: String,
+    /// Neighbour-list rebuilds during the timed steps.
+    pub rebuilds: u64,
+}
+
+/// Runs `settle` untimed steps then `steps` timed ones.
+pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<BedReport, EngineError> {
+    let mut sim = build_bed(n, model)?;
+    sim.run(settle)?;
+    let r0 = sim.rebuild_count();
+    let t0 = Instant::now();
+    sim.run(steps)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let np = sim.particles().len();
+    Ok(BedReport {
+        particles: np,
+        steps,
+        threads: rayon::current_num_threads(),
+        model,
+        seconds,
+        particle_steps_per_s: np as f64 * steps as f64 / seconds,
+        contacts_per_particle: coordination_number(&sim),
+        kinetic_energy: sim.particles().kinetic_energy(),
+        peak_rss_bytes: None,
+        state_hash: format!("{:016x}", state_hash(&sim)),
+        rebuilds: sim.rebuild_count() - r0,
+    })
+}
+
+/// FNV-1a over position and velocity bits, particles in id order.
+pub fn state_hash<L: dem_contact::ContactLaw>(sim: &Simulation<L>) -> u64 {
+    let p = sim.particles();
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by_key(|&i| p.id[i]);
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for i in order {
+        for v in [p.position[i], p.velocity[i]] {
+            for c in v.iter() {
+                for b in c.to_bits().to_le_bytes() {
+                    h ^= b as u64;
+                    h = h.wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+    }
+    h
+}

@@ -1,0 +1,123 @@
+//! Checkpoint and restart of the full state, bitwise.
+//!
+//! A checkpoint holds everything the next step reads: particles with their
+//! last forces, walls, contact histories, the neighbour list in its exact
+//! order (the order of force sums), counters and the time step. A restarted
+//! run therefore continues bitwise identically to an uninterrupted one.
+//! The format is JSON with exact float round-trips, written atomically.
+
+use std::path::Path;
+
+use dem_contact::{ContactLaw, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::config::SimConfig;
+use crate::error::EngineError;
+use crate::grid::Grid;
+use crate::materials::MaterialTable;
+use crate::neighbor::NeighborList;
+use crate::particles::Particles;
+use crate::simulation::Simulation;
+use crate::wall_contacts::{MeshCandidates, WallContacts};
+use crate::walls::{Wall, WallLoad};
+
+const FORMAT: &str = "dem-engine-checkpoint-1";
+
+#[derive(Serialize, Deserialize)]
+struct State {
+    format: String,
+    engine_version: String,
+    config: SimConfig,
+    table: MaterialTable,
+    particles: Particles,
+    walls: Vec<Wall>,
+    time: f64,
+    step: u64,
+    dt: f64,
+    next_id: u64,
+    neighbors: NeighborList,
+    wall_hist: WallContacts,
+    mesh_cand: MeshCandidates,
+    wall_disp_at_build: Vec<Vec3>,
+    wall_loads: Vec<WallLoad>,
+    rebuilds: u64,
+    removed: u64,
+    skin: f64,
+    gap_radius: f64,
+    cell_size: f64,
+}
+
+impl<L: ContactLaw> Simulation<L> {
+    /// Writes the full state to `path` (atomically: a temporary file, then
+    /// a rename). Prepares the simulation first if needed.
+    pub fn save_checkpoint(&mut self, path: &Path) -> Result<(), EngineError> {
+        if !self.prepared {
+            self.prepare()?;
+        }
+        let state = State {
+            format: FORMAT.into(),
+            engine_version: env!("CARGO_PKG_VERSION").into(),
+            config: self.config.clone(),
+            table: self.table.clone(),
+            particles: self.particles.clone(),
+            walls: self.walls.clone(),
+            time: self.time,
+            step: self.step,
+            dt: self.dt,
+            next_id: self.next_id,
+            neighbors: self.neighbors.clone(),
+            wall_hist: self.wall_hist.clone(),
+            mesh_cand: self.mesh_cand.clone(),
+            wall_disp_at_build: self.wall_disp_at_build.clone(),
+            wall_loads: self.wall_loads.clone(),
+            rebuilds: self.rebuilds,
+            removed: self.removed,
+            skin: self.skin,
+            gap_radius: self.gap_radius,
+            cell_size: self.cell_size,
+        };
+        let name = path.display().to_string();
+        let text = serde_json::to_vec(&state)
+            .map_err(|e| EngineError::Checkpoint { path: name.clone(), reason: e.to_string() })?;
+        let tmp = path.with_extension("tmp");
+        let io = |source| EngineError::Io { path: name.clone(), source };
+        std::fs::write(&tmp, text).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+
+    /// Restores a simulation from a checkpoint, with the contact law `law`
+    /// (the law is code, not data: pass the one the run was made with).
+    pub fn restore(path: &Path, law: L) -> Result<Self, EngineError> {
+        let name = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|source| EngineError::Io { path: name.clone(), source })?;
+        let s: State = serde_json::from_slice(&bytes)
+            .map_err(|e| EngineError::Checkpoint { path: name.clone(), reason: e.to_string() })?;
+        if s.format != FORMAT {
+            return Err(EngineError::Checkpoint {
+                path: name,
+                reason: format!("unknown format {:?}", s.format),
+            });
+        }
+        let mut sim = Simulation::new(s.config, law, s.table)?;
+        sim.matrix.set_gaps(&sim.law, s.gap_radius);
+        sim.grid = Some(Grid::new(&sim.config.domain, s.cell_size)?);
+        sim.particles = s.particles;
+        sim.walls = s.walls;
+        sim.time = s.time;
+        sim.step = s.step;
+        sim.dt = s.dt;
+        sim.next_id = s.next_id;
+        sim.neighbors = s.neighbors;
+        sim.wall_hist = s.wall_hist;
+        sim.mesh_cand = s.mesh_cand;
+        sim.wall_disp_at_build = s.wall_disp_at_build;
+        sim.wall_loads = s.wall_loads;
+        sim.rebuilds = s.rebuilds;
+        sim.removed = s.removed;
+        sim.skin = s.skin;
+        sim.gap_radius = s.gap_radius;
+        sim.cell_size = s.cell_size;
+        sim.prepared = true;
+        Ok(sim)
+    }
+}

@@ -1,0 +1,333 @@
+//! The contact loops: particle pairs (block-parallel, deterministic) and
+//! particle-wall contacts (chunk-parallel).
+//!
+//! # Determinism
+//!
+//! Particle i's force is a sum of pair forces; floating-point sums depend on
+//! their order, so the order must not depend on the thread count. The pair
+//! loop splits particles into blocks of `B` consecutive indices (`B` is set
+//! at neighbour-list builds from the data, never from the thread count). A
+//! near pair (i, j) has `i < j ≤ i + B`, so the task of block k writes only
+//! into blocks k and k+1. Even blocks run in parallel first, then odd
+//! blocks: within a phase no two tasks write the same particle, and every
+//! particle receives its contributions in the same order whatever the
+//! number of threads. Far pairs follow serially. Newton's third law holds
+//! exactly: j receives the negation of the very number i receives.
+
+use dem_contact::{evaluate, ContactGeometry, ContactHistory, ContactKinematics, ContactLaw, Vec3};
+use rayon::prelude::*;
+
+use crate::domain::Domain;
+use crate::materials::PairMatrix;
+use crate::neighbor::NeighborList;
+use crate::wall_contacts::{MeshCandidates, WallContacts, WallEntry, WALL_CHUNK};
+use crate::walls::mesh::{select_features, MeshHit};
+use crate::walls::{closest_point_on_triangle, Feature, Wall, WallLoad, WallShape};
+
+/// Read-only inputs of the contact loops.
+pub(crate) struct Shared<'a> {
+    pub pos: &'a [Vec3],
+    pub vel: &'a [Vec3],
+    pub omega: &'a [Vec3],
+    pub radius: &'a [f64],
+    pub mass: &'a [f64],
+    pub material: &'a [u16],
+    pub matrix: &'a PairMatrix,
+    pub domain: &'a Domain,
+    pub dt: f64,
+}
+
+/// Result of one interacting pair: force on i, torques on i and j.
+struct PairOut {
+    f: Vec3,
+    ti: Vec3,
+    tj: Vec3,
+}
+
+#[inline(always)]
+fn pair_kernel<L: ContactLaw>(
+    law: &L,
+    s: &Shared<'_>,
+    i: usize,
+    j: usize,
+    h: &mut ContactHistory,
+) -> Option<PairOut> {
+    let d = s.domain.delta(&s.pos[i], &s.pos[j]);
+    let (ri, rj) = (s.radius[i], s.radius[j]);
+    let (mi, mj) = (s.material[i], s.material[j]);
+    let cut = ri + rj + s.matrix.gap(mi, mj);
+    let dist2 = d.norm_squared();
+    if dist2 >= cut * cut || dist2 == 0.0 {
+        *h = ContactHistory::default();
+        return None;
+    }
+    let dist = dist2.sqrt();
+    let n = d / dist;
+    let delta = ri + rj - dist;
+    let (ai, aj) = (ri - 0.5 * delta, rj - 0.5 * delta);
+    let v_rel = s.vel[i] - s.vel[j] - (s.omega[i] * ai + s.omega[j] * aj).cross(&n);
+    let g = ContactGeometry::new(delta, n, ri, rj, s.mass[i], s.mass[j]);
+    let k = ContactKinematics { v_rel, omega_rel: s.omega[i] - s.omega[j] };
+    let out = evaluate(law, s.matrix.get(mi, mj), g, k, s.dt, h);
+    if !out.interacting {
+        *h = ContactHistory::default();
+        return None;
+    }
+    let f = out.force(&n);
+    let c = n.cross(&f);
+    Some(PairOut { f, ti: out.torque_i - c * ai, tj: out.torque_j - c * aj })
+}
+
+/// Adds all pair forces and torques into `force` and `torque`.
+pub(crate) fn pair_forces<L: ContactLaw>(
+    law: &L,
+    s: &Shared<'_>,
+    nl: &mut NeighborList,
+    force: &mut [Vec3],
+    torque: &mut [Vec3],
+) {
+    let n = force.len();
+    if n == 0 {
+        return;
+    }
+    let b = nl.block;
+    let n_blocks = n.div_ceil(b);
+    // Split the histories by block rows.
+    let mut blocks: Vec<&mut [ContactHistory]> = Vec::with_capacity(n_blocks);
+    let mut rest: &mut [ContactHistory] = &mut nl.hist;
+    let mut consumed = 0usize;
+    for k in 0..n_blocks {
+        let end = nl.start[((k + 1) * b).min(n)] as usize;
+        let (head, tail) = rest.split_at_mut(end - consumed);
+        blocks.push(head);
+        rest = tail;
+        consumed = end;
+    }
+    let start = &nl.start;
+    let partner = &nl.partner;
+    let run_block = |k: usize, hist: &mut [ContactHistory], f: &mut [Vec3], t: &mut [Vec3]| {
+        let base = k * b;
+        let row0 = start[base] as usize;
+        for i in base..((k + 1) * b).min(n) {
+            for e in start[i] as usize..start[i + 1] as usize {
+                let j = partner[e] as usize;
+                if let Some(o) = pair_kernel(law, s, i, j, &mut hist[e - row0]) {
+                    f[i - base] += o.f;
+                    f[j - base] -= o.f;
+                    t[i - base] += o.ti;
+                    t[j - base] += o.tj;
+                }
+            }
+        }
+    };
+    let mut even: Vec<(usize, &mut [ContactHistory])> = Vec::new();
+    let mut odd: Vec<(usize, &mut [ContactHistory])> = Vec::new();
+    for (k, h) in blocks.into_iter().enumerate() {
+        if k % 2 == 0 {
+            even.push((k, h));
+        } else {
+            odd.push((k, h));
+        }
+    }
+    even.into_par_iter()
+        .zip(force.par_chunks_mut(2 * b))
+        .zip(torque.par_chunks_mut(2 * b))
+        .for_each(|(((k, h), f), t)| run_block(k, h, f, t));
+    if n > b {
+        odd.into_par_iter()
+            .zip(force[b..].par_chunks_mut(2 * b))
+            .zip(torque[b..].par_chunks_mut(2 * b))
+            .for_each(|(((k, h), f), t)| run_block(k, h, f, t));
+    }
+    for fp in nl.far.iter_mut() {
+        let (i, j) = (fp.i as usize, fp.j as usize);
+        if let Some(o) = pair_kernel(law, s, i, j, &mut fp.hist) {
+            force[i] += o.f;
+            force[j] -= o.f;
+            torque[i] += o.ti;
+            torque[j] += o.tj;
+        }
+    }
+}
+
+/// A wall's state at this step.
+pub(crate) struct WallNow<'a> {
+    pub wall: &'a Wall,
+    pub active: bool,
+    pub offset: Vec3,
+    pub velocity: Vec3,
+    pub reference: Vec3,
+}
+
+/// Evaluates the particle-wall contacts, adding forces to particles and
+/// returning the load on each wall.
+pub(crate) fn wall_forces<L: ContactLaw>(
+    law: &L,
+    s: &Shared<'_>,
+    walls: &[WallNow<'_>],
+    cand: &MeshCandidates,
+    hist: &mut WallContacts,
+    force: &mut [Vec3],
+    torque: &mut [Vec3],
+) -> Vec<WallLoad> {
+    let n = force.len();
+    hist.fit(n);
+    if walls.is_empty() || n == 0 {
+        return vec![WallLoad::default(); walls.len()];
+    }
+    let partial: Vec<Vec<WallLoad>> = hist
+        .chunks
+        .par_iter_mut()
+        .zip(force.par_chunks_mut(WALL_CHUNK))
+        .zip(torque.par_chunks_mut(WALL_CHUNK))
+        .enumerate()
+        .map(|(c, ((old, f), t))| {
+            let mut loads = vec![WallLoad::default(); walls.len()];
+            let new = wall_chunk(law, s, walls, cand, c * WALL_CHUNK, old, f, t, &mut loads);
+            *old = new;
+            loads
+        })
+        .collect();
+    let mut total = vec![WallLoad::default(); walls.len()];
+    for p in partial {
+        for (t, l) in total.iter_mut().zip(p) {
+            t.force += l.force;
+            t.torque += l.torque;
+        }
+    }
+    total
+}
+
+#[allow(clippy::too_many_arguments)]
+fn wall_chunk<L: ContactLaw>(
+    law: &L,
+    s: &Shared<'_>,
+    walls: &[WallNow<'_>],
+    cand: &MeshCandidates,
+    base: usize,
+    old: &[WallEntry],
+    f: &mut [Vec3],
+    t: &mut [Vec3],
+    loads: &mut [WallLoad],
+) -> Vec<WallEntry> {
+    let mut new = Vec::with_capacity(old.len() + 4);
+    let mut cursor = 0usize;
+    let mut hits: Vec<MeshHit> = Vec::new();
+    for li in 0..f.len() {
+        let i = base + li;
+        while cursor < old.len() && (old[cursor].particle as usize) < i {
+            cursor += 1;
+        }
+        let o0 = cursor;
+        while cursor < old.len() && old[cursor].particle as usize == i {
+            cursor += 1;
+        }
+        let mine = &old[o0..cursor];
+        let mut matched: u64 = 0;
+        let x = s.pos[i];
+        let r = s.radius[i];
+        let mi = s.material[i];
+        let mut contact = |w: usize,
+                           key: u32,
+                           n: Vec3,
+                           delta: f64,
+                           point: Vec3,
+                           inherit: bool,
+                           f: &mut [Vec3],
+                           t: &mut [Vec3]| {
+            let wn = &walls[w];
+            let mut h = ContactHistory::default();
+            let mut found = false;
+            for (k, e) in mine.iter().enumerate() {
+                if e.wall as usize == w && e.key == key {
+                    h = e.hist;
+                    matched |= 1u64 << k.min(63);
+                    found = true;
+                    break;
+                }
+            }
+            if !found && inherit {
+                for (k, e) in mine.iter().enumerate() {
+                    if e.wall as usize == w && matched & (1u64 << k.min(63)) == 0 {
+                        h = e.hist;
+                        matched |= 1u64 << k.min(63);
+                        break;
+                    }
+                }
+            }
+            let a = r - 0.5 * delta;
+            let v_rel = s.vel[i] - (s.omega[i] * a).cross(&n) - wn.velocity;
+            let g = ContactGeometry::new(delta, n, r, f64::INFINITY, s.mass[i], f64::INFINITY);
+            let k = ContactKinematics { v_rel, omega_rel: s.omega[i] };
+            let out = evaluate(law, s.matrix.get(mi, wn.wall.material), g, k, s.dt, &mut h);
+            if !out.interacting {
+                return;
+            }
+            let force = out.force(&n);
+            let ti = out.torque_i - n.cross(&force) * a;
+            f[li] += force;
+            t[li] += ti;
+            let load = &mut loads[w];
+            load.force -= force;
+            load.torque += (point - wn.reference).cross(&(-force)) + out.torque_j;
+            new.push(WallEntry { particle: i as u32, wall: w as u16, key, hist: h });
+        };
+        // Planes.
+        for (w, wn) in walls.iter().enumerate() {
+            if !wn.active {
+                continue;
+            }
+            if let WallShape::Plane(p) = &wn.wall.shape {
+                let d = p.distance(&x, &wn.offset);
+                let gap = s.matrix.gap(mi, wn.wall.material);
+                if d > 0.0 && r - d > -gap {
+                    contact(w, 0, p.normal, r - d, x - p.normal * d, false, f, t);
+                }
+            }
+        }
+        // Meshes, one wall at a time (candidates are sorted by wall).
+        let cands = cand.of(i);
+        let mut c0 = 0;
+        while c0 < cands.len() {
+            let w = cands[c0].0 as usize;
+            let mut c1 = c0;
+            while c1 < cands.len() && cands[c1].0 as usize == w {
+                c1 += 1;
+            }
+            let wn = &walls[w];
+            if wn.active {
+                if let WallShape::Mesh(mesh) = &wn.wall.shape {
+                    let local = x - wn.offset;
+                    let reach = r + s.matrix.gap(mi, wn.wall.material);
+                    hits.clear();
+                    for &(_, tri) in &cands[c0..c1] {
+                        let [a, b, c] = mesh.corners(tri as usize);
+                        let (p, feat) = closest_point_on_triangle(&local, &a, &b, &c);
+                        let dist = (local - p).norm();
+                        if dist < reach && dist > 0.0 {
+                            let kind = match feat {
+                                Feature::Face => 0,
+                                Feature::Edge(_) => 1,
+                                Feature::Vertex(_) => 2,
+                            };
+                            hits.push(MeshHit {
+                                tri,
+                                key: mesh.feature_key(tri as usize, feat),
+                                kind,
+                                point: p,
+                                dist,
+                            });
+                        }
+                    }
+                    select_features(mesh, &mut hits, r);
+                    for hh in &hits {
+                        let n = (local - hh.point) / hh.dist;
+                        contact(w, hh.key, n, r - hh.dist, hh.point + wn.offset, true, f, t);
+                    }
+                }
+            }
+            c0 = c1;
+        }
+    }
+    new
+}

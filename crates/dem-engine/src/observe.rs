@@ -1,0 +1,115 @@
+//! Observers: energies, coordination, wall loads as time series, and the
+//! settle detector.
+
+use dem_contact::ContactLaw;
+use serde::{Deserialize, Serialize};
+
+use crate::simulation::Simulation;
+use crate::walls::WallLoad;
+
+/// Particle-particle pairs in contact (overlap ≥ 0).
+pub fn contact_count<L: ContactLaw>(sim: &Simulation<L>) -> usize {
+    let p = sim.particles();
+    let nl = sim.neighbors();
+    let d = &sim.config().domain;
+    let touching =
+        |i: usize, j: usize| d.delta(&p.position[i], &p.position[j]).norm() <= p.radius[i] + p.radius[j];
+    let mut n = 0;
+    for i in 0..p.len().min(nl.start.len().saturating_sub(1)) {
+        for e in nl.start[i] as usize..nl.start[i + 1] as usize {
+            n += touching(i, nl.partner[e] as usize) as usize;
+        }
+    }
+    n + nl.far.iter().filter(|f| touching(f.i as usize, f.j as usize)).count()
+}
+
+/// Mean particle-particle contacts per particle (as LAMMPS's
+/// `compute contact/atom` averaged): `2 × pairs / N`.
+pub fn coordination_number<L: ContactLaw>(sim: &Simulation<L>) -> f64 {
+    let n = sim.particles().len();
+    if n == 0 {
+        0.0
+    } else {
+        2.0 * contact_count(sim) as f64 / n as f64
+    }
+}
+
+/// One observation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// Time (s).
+    pub time: f64,
+    /// Kinetic energy, translational plus rotational (J).
+    pub kinetic_energy: f64,
+    /// Mean contacts per particle.
+    pub coordination: f64,
+    /// Particles.
+    pub particles: usize,
+    /// Load on each wall (N, N·m).
+    pub wall_loads: Vec<WallLoad>,
+}
+
+/// A time series of observations.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimeSeries {
+    /// The samples, in time order.
+    pub samples: Vec<Sample>,
+}
+
+impl TimeSeries {
+    /// Records the current state.
+    pub fn record<L: ContactLaw>(&mut self, sim: &Simulation<L>) {
+        self.samples.push(Sample {
+            time: sim.time(),
+            kinetic_energy: sim.particles().kinetic_energy(),
+            coordination: coordination_number(sim),
+            particles: sim.particles().len(),
+            wall_loads: sim.wall_loads().to_vec(),
+        });
+    }
+}
+
+/// Says when a packing is at rest: mean kinetic energy per particle below
+/// a threshold (the paper's "ball velocity 0").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SettleDetector {
+    /// Threshold on the mean kinetic energy per particle (J). Default: 1e-10
+    /// (a 2.5 mm soil particle at about 1.4 mm/s).
+    pub kinetic_energy_per_particle: f64,
+}
+
+impl Default for SettleDetector {
+    fn default() -> Self {
+        Self { kinetic_energy_per_particle: 1e-10 }
+    }
+}
+
+impl SettleDetector {
+    /// Whether the simulation is at rest now.
+    pub fn is_settled<L: ContactLaw>(&self, sim: &Simulation<L>) -> bool {
+        let n = sim.particles().len();
+        n == 0 || sim.particles().kinetic_energy() / (n as f64) < self.kinetic_energy_per_particle
+    }
+
+    /// Runs in chunks of `check_every` steps until settled (and at least
+    /// `min_time` has passed) or `max_time` is reached; returns whether it
+    /// settled.
+    pub fn run_until_settled<L: ContactLaw>(
+        &self,
+        sim: &mut Simulation<L>,
+        check_every: u64,
+        min_time: f64,
+        max_time: f64,
+    ) -> Result<bool, crate::EngineError> {
+        loop {
+            sim.run(check_every)?;
+            if sim.time() >= min_time && self.is_settled(sim) {
+                return Ok(true);
+            }
+            if sim.time() >= max_time {
+                return Ok(false);
+            }
+        }
+    }
+}

@@ -1,0 +1,464 @@
+//! The simulation: particles, walls and a contact law, stepped in time.
+
+use dem_contact::{rayleigh_time_step, ContactLaw, HertzMindlinJkr, Vec3};
+use rayon::prelude::*;
+
+use crate::config::SimConfig;
+use crate::error::EngineError;
+use crate::forces::{pair_forces, wall_forces, Shared, WallNow};
+use crate::grid::Grid;
+use crate::materials::{MaterialTable, PairMatrix};
+use crate::neighbor::{BuildInput, NeighborList};
+use crate::particles::{ParticleSpec, Particles};
+use crate::wall_contacts::{MeshCandidates, WallContacts};
+use crate::walls::{Wall, WallLoad};
+
+/// A DEM simulation with contact law `L`.
+///
+/// Build it with [`Simulation::new`], add particles and walls, then call
+/// [`Simulation::step`] or [`Simulation::run`]. The first step validates
+/// everything (time step, overlaps, domain) and builds the neighbour list.
+pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
+    pub(crate) config: SimConfig,
+    pub(crate) law: L,
+    pub(crate) table: MaterialTable,
+    pub(crate) matrix: PairMatrix,
+    pub(crate) particles: Particles,
+    pub(crate) walls: Vec<Wall>,
+    pub(crate) time: f64,
+    pub(crate) step: u64,
+    pub(crate) dt: f64,
+    pub(crate) next_id: u64,
+    pub(crate) neighbors: NeighborList,
+    pub(crate) wall_hist: WallContacts,
+    pub(crate) mesh_cand: MeshCandidates,
+    pub(crate) wall_disp_at_build: Vec<Vec3>,
+    pub(crate) wall_loads: Vec<WallLoad>,
+    pub(crate) rebuilds: u64,
+    pub(crate) removed: u64,
+    pub(crate) prepared: bool,
+    pub(crate) grid: Option<Grid>,
+    pub(crate) skin: f64,
+    /// Radius the pair gaps were computed for, and the grid's cell size:
+    /// fixed at `prepare` so that a restart reproduces them.
+    pub(crate) gap_radius: f64,
+    pub(crate) cell_size: f64,
+}
+
+impl<L: ContactLaw> Simulation<L> {
+    /// A simulation with no particles and no walls.
+    pub fn new(config: SimConfig, law: L, table: MaterialTable) -> Result<Self, EngineError> {
+        config.validate()?;
+        let matrix = table.build()?;
+        Ok(Self {
+            config,
+            law,
+            table,
+            matrix,
+            particles: Particles::default(),
+            walls: Vec::new(),
+            time: 0.0,
+            step: 0,
+            dt: 0.0,
+            next_id: 0,
+            neighbors: NeighborList::default(),
+            wall_hist: WallContacts::default(),
+            mesh_cand: MeshCandidates::default(),
+            wall_disp_at_build: Vec::new(),
+            wall_loads: Vec::new(),
+            rebuilds: 0,
+            removed: 0,
+            prepared: false,
+            grid: None,
+            skin: 0.0,
+            gap_radius: 0.0,
+            cell_size: 0.0,
+        })
+    }
+
+    /// Adds particles; returns their ids. Mass comes from the material's density.
+    pub fn add_particles(&mut self, specs: &[ParticleSpec]) -> Result<Vec<u64>, EngineError> {
+        let mut ids = Vec::with_capacity(specs.len());
+        for (k, p) in specs.iter().enumerate() {
+            let m = self.table.materials.get(p.material as usize).ok_or_else(|| {
+                EngineError::config(format!("particles[{k}].material"), format!("no material {}", p.material))
+            })?;
+            if !(p.radius.is_finite() && p.radius > 0.0) {
+                return Err(EngineError::config(format!("particles[{k}].radius"), "must be > 0"));
+            }
+            let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+            if !(finite(&p.position) && finite(&p.velocity) && finite(&p.omega)) {
+                return Err(EngineError::config(
+                    format!("particles[{k}]"),
+                    "position and velocities must be finite",
+                ));
+            }
+            let mass = 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3) * m.density;
+            self.particles.push(p, mass, self.next_id);
+            ids.push(self.next_id);
+            self.next_id += 1;
+        }
+        self.prepared = false;
+        Ok(ids)
+    }
+
+    /// Adds a wall; returns its index.
+    pub fn add_wall(&mut self, wall: Wall) -> Result<usize, EngineError> {
+        if wall.material as usize >= self.table.materials.len() {
+            return Err(EngineError::config(
+                format!("walls[{}].material", self.walls.len()),
+                "no such material",
+            ));
+        }
+        self.walls.push(wall);
+        self.prepared = false;
+        Ok(self.walls.len() - 1)
+    }
+
+    /// Adds the six inward planes of an axis-aligned box container.
+    pub fn add_box(&mut self, min: Vec3, max: Vec3, material: u16) -> Result<Vec<usize>, EngineError> {
+        let mut out = Vec::new();
+        for k in 0..3 {
+            let mut n = Vec3::zeros();
+            n[k] = 1.0;
+            out.push(self.add_wall(Wall::plane(&format!("box-{k}-min"), min, n, material))?);
+            out.push(self.add_wall(Wall::plane(&format!("box-{k}-max"), max, -n, material))?);
+        }
+        Ok(out)
+    }
+
+    /// Mutable access to a wall (to change its motion mid-run).
+    pub fn wall_mut(&mut self, w: usize) -> &mut Wall {
+        &mut self.walls[w]
+    }
+
+    /// The particles.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Mutable particles. Changing positions invalidates the neighbour list;
+    /// the next step rebuilds it.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        self.prepared = false;
+        &mut self.particles
+    }
+
+    /// The walls.
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+
+    /// Load on each wall at the last force evaluation.
+    pub fn wall_loads(&self) -> &[WallLoad] {
+        &self.wall_loads
+    }
+
+    /// The contact law.
+    pub fn law(&self) -> &L {
+        &self.law
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// The time step (s); 0 before the first step or [`Simulation::prepare`].
+    pub fn time_step(&self) -> f64 {
+        self.dt
+    }
+
+    /// Neighbour-list rebuilds so far.
+    pub fn rebuild_count(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Particles removed so far (left the domain or entered a removal region).
+    pub fn removed_count(&self) -> u64 {
+        self.removed
+    }
+
+    /// The neighbour list (for observers).
+    pub fn neighbors(&self) -> &NeighborList {
+        &self.neighbors
+    }
+
+    /// The material pair constants.
+    pub fn pair_matrix(&self) -> &PairMatrix {
+        &self.matrix
+    }
+
+    /// Validates the set-up, chooses the time step, builds the neighbour
+    /// list and evaluates the initial forces. Called by the first step.
+    pub fn prepare(&mut self) -> Result<(), EngineError> {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            if !self.config.domain.contains(&p.position[i]) {
+                let x = p.position[i];
+                return Err(EngineError::OutsideDomain { id: p.id[i], x: x.x, y: x.y, z: x.z });
+            }
+        }
+        // Time step.
+        let mut t_r = f64::INFINITY;
+        for i in 0..p.len() {
+            let m = &self.table.materials[p.material[i] as usize];
+            t_r = t_r.min(rayleigh_time_step(m, p.radius[i])?);
+        }
+        if p.is_empty() {
+            t_r = f64::INFINITY;
+        }
+        self.dt = match self.config.time_step {
+            Some(dt) => {
+                let limit = self.config.stability_limit_fraction * t_r;
+                if dt > limit && !self.config.allow_unstable_time_step {
+                    return Err(EngineError::UnstableTimeStep {
+                        dt,
+                        limit,
+                        rayleigh: t_r,
+                        fraction: self.config.stability_limit_fraction,
+                    });
+                }
+                dt
+            }
+            None if t_r.is_finite() => self.config.rayleigh_fraction * t_r,
+            None => 1e-5,
+        };
+        let r_max = p.radius.iter().copied().fold(0.0, f64::max);
+        self.gap_radius = r_max.max(1e-12);
+        self.matrix.set_gaps(&self.law, self.gap_radius);
+        self.skin = self.config.skin.unwrap_or(0.4 * r_max);
+        self.cell_size = (2.0 * r_max + self.matrix.max_gap() + self.skin).max(1e-9);
+        self.grid = Some(Grid::new(&self.config.domain, self.cell_size)?);
+        self.rebuild(true, None)?;
+        self.check_initial_overlaps()?;
+        self.prepared = true;
+        self.compute_forces();
+        Ok(())
+    }
+
+    fn check_initial_overlaps(&self) -> Result<(), EngineError> {
+        let p = &self.particles;
+        let nl = &self.neighbors;
+        let limit = self.config.max_initial_overlap;
+        let check = |i: usize, j: usize| -> Result<(), EngineError> {
+            let d = self.config.domain.delta(&p.position[i], &p.position[j]).norm();
+            let overlap = p.radius[i] + p.radius[j] - d;
+            let ratio = overlap / p.radius[i].min(p.radius[j]);
+            if ratio > limit {
+                return Err(EngineError::InitialOverlap { a: p.id[i], b: p.id[j], overlap, ratio, limit });
+            }
+            Ok(())
+        };
+        for i in 0..p.len() {
+            for e in nl.start[i] as usize..nl.start[i + 1] as usize {
+                check(i, nl.partner[e] as usize)?;
+            }
+        }
+        for f in &nl.far {
+            check(f.i as usize, f.j as usize)?;
+        }
+        Ok(())
+    }
+
+    /// Rebuilds the neighbour list (re-sorting when due) after removing
+    /// particles that left.
+    fn rebuild(&mut self, force_sort: bool, removed: Option<Vec<bool>>) -> Result<(), EngineError> {
+        let n_old = self.particles.len();
+        // previous_index maps new → old through removal and sorting.
+        let mut prev: Option<Vec<u32>> = None;
+        if let Some(keep) = removed {
+            let kept: Vec<u32> = (0..n_old as u32).filter(|&i| keep[i as usize]).collect();
+            self.particles.retain(&keep);
+            prev = Some(kept);
+        }
+        let grid = self.grid.as_mut().expect("prepared");
+        grid.bin(&self.particles.position);
+        let sort =
+            force_sort || (self.config.sort_every > 0 && self.rebuilds % self.config.sort_every as u64 == 0);
+        if sort {
+            let order = grid.sorted.clone();
+            self.particles.permute(&order);
+            prev = Some(match prev {
+                Some(p) => order.iter().map(|&k| p[k as usize]).collect(),
+                None => order,
+            });
+            grid.bin(&self.particles.position);
+        }
+        if let Some(prev) = &prev {
+            let mut new_of_old = vec![u32::MAX; n_old];
+            for (new, &old) in prev.iter().enumerate() {
+                new_of_old[old as usize] = new as u32;
+            }
+            self.wall_hist.remap(&new_of_old, self.particles.len());
+        }
+        let input = BuildInput {
+            particles: &self.particles,
+            domain: &self.config.domain,
+            grid,
+            matrix: &self.matrix,
+            skin: self.skin,
+            min_block: self.config.min_block,
+            previous_index: prev.as_deref(),
+        };
+        self.neighbors.rebuild(&input);
+        self.mesh_cand.rebuild(&self.particles, &self.walls, self.time, grid, &self.matrix, self.skin);
+        self.wall_disp_at_build = self.walls.iter().map(|w| w.motion.displacement(self.time)).collect();
+        self.rebuilds += 1;
+        Ok(())
+    }
+
+    fn compute_forces(&mut self) {
+        let p = &mut self.particles;
+        let g = self.config.gravity;
+        p.force.par_iter_mut().zip(p.mass.par_iter()).for_each(|(f, m)| *f = g * *m);
+        p.torque.par_iter_mut().for_each(|t| *t = Vec3::zeros());
+        let shared = Shared {
+            pos: &p.position,
+            vel: &p.velocity,
+            omega: &p.omega,
+            radius: &p.radius,
+            mass: &p.mass,
+            material: &p.material,
+            matrix: &self.matrix,
+            domain: &self.config.domain,
+            dt: self.dt,
+        };
+        pair_forces(&self.law, &shared, &mut self.neighbors, &mut p.force, &mut p.torque);
+        let t = self.time;
+        let walls: Vec<WallNow<'_>> = self
+            .walls
+            .iter()
+            .map(|w| WallNow {
+                wall: w,
+                active: w.motion.active(t),
+                offset: w.motion.displacement(t),
+                velocity: w.motion.velocity_at(t),
+                reference: w.reference_point(t),
+            })
+            .collect();
+        self.wall_loads = wall_forces(
+            &self.law,
+            &shared,
+            &walls,
+            &self.mesh_cand,
+            &mut self.wall_hist,
+            &mut p.force,
+            &mut p.torque,
+        );
+    }
+
+    /// Advances one time step (velocity Verlet).
+    pub fn step(&mut self) -> Result<(), EngineError> {
+        if !self.prepared {
+            self.prepare()?;
+        }
+        let dt = self.dt;
+        let p = &mut self.particles;
+        let domain = self.config.domain;
+        // First half kick and drift.
+        p.velocity
+            .par_iter_mut()
+            .zip(p.omega.par_iter_mut())
+            .zip(p.position.par_iter_mut())
+            .zip(p.force.par_iter().zip(p.torque.par_iter()))
+            .zip(p.mass.par_iter().zip(p.radius.par_iter()))
+            .for_each(|((((v, w), x), (f, t)), (m, r))| {
+                *v += f * (0.5 * dt / m);
+                *w += t * (0.5 * dt / (0.4 * m * r * r));
+                *x += *v * dt;
+                domain.wrap(x);
+            });
+        self.time += dt;
+        self.step += 1;
+
+        // Removal of particles that left.
+        let regions = &self.config.removal_regions;
+        let leaving: Vec<bool> = p
+            .position
+            .par_iter()
+            .map(|x| !domain.contains(x) || regions.iter().any(|r| r.contains(x)))
+            .collect();
+        let n_leaving = leaving.iter().filter(|&&l| l).count();
+        // Rebuild when particles or walls moved more than half the skin.
+        let disp = self.neighbors.max_displacement(&p.position, &domain);
+        let wall_disp = self
+            .walls
+            .iter()
+            .zip(&self.wall_disp_at_build)
+            .map(|(w, d0)| (w.motion.displacement(self.time) - d0).norm())
+            .fold(0.0, f64::max);
+        if n_leaving > 0 {
+            self.removed += n_leaving as u64;
+            let keep: Vec<bool> = leaving.iter().map(|l| !l).collect();
+            self.rebuild(false, Some(keep))?;
+        } else if disp + wall_disp > 0.5 * self.skin {
+            self.rebuild(false, None)?;
+        }
+        self.compute_forces();
+
+        // Second half kick, with a finiteness check.
+        let p = &mut self.particles;
+        p.velocity
+            .par_iter_mut()
+            .zip(p.omega.par_iter_mut())
+            .zip(p.force.par_iter().zip(p.torque.par_iter()))
+            .zip(p.mass.par_iter().zip(p.radius.par_iter()))
+            .for_each(|(((v, w), (f, t)), (m, r))| {
+                *v += f * (0.5 * dt / m);
+                *w += t * (0.5 * dt / (0.4 * m * r * r));
+            });
+        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+            !(p.position[i].iter().all(|c| c.is_finite())
+                && p.velocity[i].iter().all(|c| c.is_finite())
+                && p.omega[i].iter().all(|c| c.is_finite()))
+        });
+        if let Some(i) = bad {
+            let quantity = if !p.position[i].iter().all(|c| c.is_finite()) {
+                "position"
+            } else if !p.velocity[i].iter().all(|c| c.is_finite()) {
+                "velocity"
+            } else {
+                "angular velocity"
+            };
+            return Err(EngineError::NonFinite { step: self.step, id: p.id[i], quantity });
+        }
+        Ok(())
+    }
+
+    /// Advances `n` steps.
+    pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Advances until `t_end` (s).
+    pub fn run_until(&mut self, t_end: f64) -> Result<(), EngineError> {
+        if !self.prepared {
+            self.prepare()?;
+        }
+        while self.time + 0.5 * self.dt < t_end {
+            self.step()?;
+        }
+        Ok(())
+    }
+}
+
+impl<L: ContactLaw> Simulation<L> {
+    /// Particle-wall contacts at the last force evaluation.
+    pub fn wall_contact_count(&self) -> usize {
+        self.wall_hist.len()
+    }
+}

@@ -1,0 +1,87 @@
+//! Bitwise determinism across thread counts, and exact checkpoint/restart.
+
+use dem_engine::bench_bed::state_hash;
+use dem_engine::dem_contact::{HertzMindlinJkr, Material, PairCoefficients, Vec3};
+use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
+use dem_engine::walls::TriMesh;
+use dem_engine::*;
+
+/// A cohesive pour into a box with a mesh ramp, small blocks so that the
+/// parallel loop has many of them (and far pairs across the periodic axis).
+fn pour() -> Simulation {
+    let config = SimConfig {
+        domain: Domain { min: [0.0, 0.0, 0.0], max: [0.06, 0.03, 0.08], periodic: [false, true, false] },
+        min_block: 32,
+        ..SimConfig::default()
+    };
+    let c = PairCoefficients {
+        restitution: 0.3,
+        static_friction: 0.4,
+        rolling_friction: 0.1,
+        surface_energy: 1.0,
+    };
+    let mut s =
+        Simulation::new(config, HertzMindlinJkr::default(), MaterialTable::single(Material::default(), c))
+            .unwrap();
+    let fill = RandomFill {
+        region: Region { min: [0.002, 0.0, 0.01], max: [0.058, 0.03, 0.078] },
+        sizes: SizeDistribution::Uniform { min: 1.5e-3, max: 2.5e-3 },
+        material: 0,
+        target: FillTarget::Count(700),
+        seed: 3,
+        max_attempts: 100_000,
+    };
+    s.add_particles(&fill.generate().unwrap()).unwrap();
+    s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
+    s.add_wall(Wall::plane("left", Vec3::zeros(), Vec3::x(), 0)).unwrap();
+    s.add_wall(Wall::plane("right", Vec3::new(0.06, 0.0, 0.0), -Vec3::x(), 0)).unwrap();
+    let ramp = TriMesh::from_triangles(
+        "ramp",
+        &[
+            [Vec3::new(0.0, -0.01, 0.03), Vec3::new(0.03, -0.01, 0.005), Vec3::new(0.03, 0.04, 0.005)],
+            [Vec3::new(0.0, -0.01, 0.03), Vec3::new(0.03, 0.04, 0.005), Vec3::new(0.0, 0.04, 0.03)],
+        ],
+    )
+    .unwrap();
+    let motion = WallMotion { velocity: Vec3::new(0.0, 0.0, 0.05), start_time: 0.02, ..Default::default() };
+    s.add_wall(Wall::mesh("ramp", ramp, 0).with_motion(motion)).unwrap();
+    s
+}
+
+fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(f)
+}
+
+#[test]
+fn thread_count_does_not_change_a_single_bit() {
+    let run = || {
+        let mut s = pour();
+        s.run(10_000).unwrap();
+        assert!(s.rebuild_count() > 5);
+        (state_hash(&s), s.wall_loads().to_vec(), s.particles().len())
+    };
+    let one = with_threads(1, run);
+    let two = with_threads(2, run);
+    let three = with_threads(3, run);
+    assert_eq!(one, two);
+    assert_eq!(one, three);
+}
+
+#[test]
+fn checkpoint_restart_equals_an_uninterrupted_run() {
+    let dir = std::env::temp_dir().join(format!("dem-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("state.json");
+    let mut straight = pour();
+    straight.run(3000).unwrap();
+    let mut first = pour();
+    first.run(1700).unwrap();
+    first.save_checkpoint(&path).unwrap();
+    drop(first);
+    let mut resumed = Simulation::restore(&path, HertzMindlinJkr::default()).unwrap();
+    resumed.run(1300).unwrap();
+    assert_eq!(state_hash(&straight), state_hash(&resumed));
+    assert_eq!(straight.wall_loads(), resumed.wall_loads());
+    assert_eq!(straight.time().to_bits(), resumed.time().to_bits());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
