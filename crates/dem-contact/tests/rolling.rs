@@ -35,10 +35,21 @@ fn constant_torque_decelerates_at_five_mu_g_over_two_r() {
         w += f.torque_i / g.inertia_i * dt;
         t += dt;
         let expected = (w0 - decel * t).max(0.0);
-        assert!((w.y - expected).abs() <= decel * dt * 1.0001, "t = {t}: ω = {}, expected {expected}", w.y);
+        // Closed form until the cap (1/8 of the speed per step) takes over
+        // in the last 8·decel·dt, then a geometric decay to rest.
+        let tail = 8.0 * decel * dt;
+        if expected > tail {
+            assert!(
+                (w.y - expected).abs() <= decel * dt * 1.0001,
+                "t = {t}: ω = {}, expected {expected}",
+                w.y
+            );
+        } else {
+            assert!(w.y <= tail * 1.0001, "t = {t}: ω = {}", w.y);
+        }
         assert!(w.y >= 0.0, "no reversal: ω = {}", w.y);
     }
-    assert_eq!(w.y, 0.0, "comes to rest exactly, no chatter");
+    assert!(w.y < 1e-12 * w0, "comes to rest, no chatter: ω = {}", w.y);
 }
 
 #[test]

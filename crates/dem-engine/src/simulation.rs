@@ -37,6 +37,9 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     pub(crate) rebuilds: u64,
     pub(crate) removed: u64,
     pub(crate) prepared: bool,
+    /// The user changed particles: rebuild the neighbour list before the
+    /// next force evaluation (but keep the forces already computed).
+    pub(crate) dirty: bool,
     pub(crate) grid: Option<Grid>,
     pub(crate) skin: f64,
     /// Radius the pair gaps were computed for, and the grid's cell size:
@@ -69,6 +72,7 @@ impl<L: ContactLaw> Simulation<L> {
             rebuilds: 0,
             removed: 0,
             prepared: false,
+            dirty: false,
             grid: None,
             skin: 0.0,
             gap_radius: 0.0,
@@ -137,10 +141,10 @@ impl<L: ContactLaw> Simulation<L> {
         &self.particles
     }
 
-    /// Mutable particles. Changing positions invalidates the neighbour list;
-    /// the next step rebuilds it.
+    /// Mutable particles. The next step rebuilds the neighbour list. Do not
+    /// add or remove entries: use [`Simulation::add_particles`].
     pub fn particles_mut(&mut self) -> &mut Particles {
-        self.prepared = false;
+        self.dirty = true;
         &mut self.particles
     }
 
@@ -381,8 +385,10 @@ impl<L: ContactLaw> Simulation<L> {
             });
         self.time += dt;
         self.step += 1;
+        self.check_finite()?;
 
         // Removal of particles that left.
+        let p = &self.particles;
         let regions = &self.config.removal_regions;
         let leaving: Vec<bool> = p
             .position
@@ -402,7 +408,8 @@ impl<L: ContactLaw> Simulation<L> {
             self.removed += n_leaving as u64;
             let keep: Vec<bool> = leaving.iter().map(|l| !l).collect();
             self.rebuild(false, Some(keep))?;
-        } else if disp + wall_disp > 0.5 * self.skin {
+        } else if self.dirty || disp + wall_disp > 0.5 * self.skin {
+            self.dirty = false;
             self.rebuild(false, None)?;
         }
         self.compute_forces();
@@ -418,15 +425,20 @@ impl<L: ContactLaw> Simulation<L> {
                 *v += f * (0.5 * dt / m);
                 *w += t * (0.5 * dt / (0.4 * m * r * r));
             });
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-            !(p.position[i].iter().all(|c| c.is_finite())
-                && p.velocity[i].iter().all(|c| c.is_finite())
-                && p.omega[i].iter().all(|c| c.is_finite()))
-        });
+        self.check_finite()
+    }
+
+    /// Stops with the first particle (in index order) whose state is not finite.
+    fn check_finite(&self) -> Result<(), EngineError> {
+        let p = &self.particles;
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        let bad = (0..p.len())
+            .into_par_iter()
+            .find_first(|&i| !(finite(&p.position[i]) && finite(&p.velocity[i]) && finite(&p.omega[i])));
         if let Some(i) = bad {
-            let quantity = if !p.position[i].iter().all(|c| c.is_finite()) {
+            let quantity = if !finite(&p.position[i]) {
                 "position"
-            } else if !p.velocity[i].iter().all(|c| c.is_finite()) {
+            } else if !finite(&p.velocity[i]) {
                 "velocity"
             } else {
                 "angular velocity"

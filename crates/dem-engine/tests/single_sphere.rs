@@ -176,3 +176,41 @@ fn sliding_across_a_shared_edge_feels_the_plane_force() {
     }
     assert!(crossed > 15000, "the sphere stayed in contact");
 }
+
+#[test]
+fn two_rolling_contacts_do_not_chatter() {
+    // A sphere in a corner under tilted gravity has two rolling contacts
+    // acting on one ω. With a per-contact cap that removes the whole rolling
+    // speed, their torques overshoot together and flip sign every step, and
+    // the wall loads no longer balance the weight at any instant.
+    for gamma in [0.0, 0.5] {
+        let c = PairCoefficients {
+            restitution: 0.3,
+            static_friction: 0.5,
+            rolling_friction: 0.2,
+            surface_energy: gamma,
+        };
+        let mut s = {
+            let config = SimConfig {
+                domain: Domain { min: [0.0; 3], max: [0.04, 0.04, 0.1], periodic: [false; 3] },
+                gravity: Vec3::new(-9.81, 0.0, -9.81),
+                ..SimConfig::default()
+            };
+            Simulation::new(config, HertzMindlinJkr::default(), MaterialTable::single(Material::default(), c))
+                .unwrap()
+        };
+        s.add_particles(&[ParticleSpec::at_rest(Vec3::new(0.00249, 0.02, 0.00249), R, 0)]).unwrap();
+        s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
+        s.add_wall(Wall::plane("lateral", Vec3::zeros(), Vec3::x(), 0)).unwrap();
+        s.run(3000).unwrap();
+        let weight = s.particles().mass[0] * 9.81;
+        for _ in 0..200 {
+            s.step().unwrap();
+            let sum = s.wall_loads()[0].force + s.wall_loads()[1].force;
+            assert!(
+                (sum - Vec3::new(-weight, 0.0, -weight)).norm() < 1e-6 * weight,
+                "γ = {gamma}: loads {sum:?}"
+            );
+        }
+    }
+}

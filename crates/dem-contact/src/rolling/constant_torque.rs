@@ -4,11 +4,23 @@ use crate::context::ContactContext;
 
 use super::rolling_velocity;
 
+/// Largest fraction of the relative rolling speed one contact may remove in
+/// one step: 1/8.
+pub const CAP_FRACTION: f64 = 0.125;
+
 /// `τ_i = −μ_r·F_n·R_i·ω̂_r`, `τ_j = +μ_r·F_n·R_j·ω̂_r`.
 ///
-/// The torque is capped so that it cannot reverse the relative rolling
-/// velocity within one step: without the cap the model chatters about
-/// ω_r = 0 with a torque that flips sign every step (Ai et al. 2011, §2.1).
+/// Near rest the torque is capped so that one contact removes at most
+/// [`CAP_FRACTION`] of the relative rolling speed per step. Without a cap
+/// the model chatters about ω_r = 0 with a torque that flips sign every step
+/// (Ai et al. 2011, §2.1). The cap is a fraction, not the whole speed,
+/// because a particle has several contacts that each act on the same ω:
+/// with k contacts removing a fraction f each, ω is multiplied by (1 − kf)
+/// per step, which is stable for kf < 2. With f = 1/8 that holds up to 15
+/// rolling contacts; with f = 1 two contacts already oscillate forever
+/// (the regression test `two_rolling_contacts_do_not_chatter` in the engine).
+/// The price: below `8·μ_r·F_n·R·dt/I` the resistance is viscous, so a
+/// particle on a slope creeps instead of sticking, as model A does anyway.
 pub(super) fn evaluate(ctx: &mut ContactContext<'_>) {
     let w_r = rolling_velocity(ctx);
     let speed = w_r.norm();
@@ -24,7 +36,7 @@ pub(super) fn evaluate(ctx: &mut ContactContext<'_>) {
     if !wall {
         mobility += g.radius_j / g.inertia_j;
     }
-    let cap = speed / (mu_f * mobility * ctx.dt);
+    let cap = CAP_FRACTION * speed / (mu_f * mobility * ctx.dt);
     let scale = mu_f * cap.min(1.0);
     ctx.forces.torque_i -= dir * (scale * g.radius_i);
     if !wall {
