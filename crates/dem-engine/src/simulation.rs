@@ -474,3 +474,15 @@ impl<L: ContactLaw> Simulation<L> {
         self.wall_hist.len()
     }
 }
+
+impl<L: ContactLaw> Simulation<L> {
+    /// Rebuilds the neighbour list now (the broad phase), keeping histories.
+    /// The engine does this by itself when needed; this is for benchmarks
+    /// and for callers that moved particles by hand.
+    pub fn rebuild_neighbors(&mut self) -> Result<(), EngineError> {
+        if !self.prepared {
+            return self.prepare();
+        }
+        self.rebuild(false, None)
+    }
+}
