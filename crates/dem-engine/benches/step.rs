@@ -11,7 +11,9 @@ fn bench(c: &mut Criterion) {
         sim.run(3000).unwrap();
         let name = format!("{model:?}").to_lowercase();
         c.bench_function(&format!("bed8000_{name}_step"), |b| b.iter(|| sim.step().unwrap()));
-        c.bench_function(&format!("bed8000_{name}_broad_phase"), |b| b.iter(|| sim.rebuild_neighbors().unwrap()));
+        c.bench_function(&format!("bed8000_{name}_broad_phase"), |b| {
+            b.iter(|| sim.rebuild_neighbors().unwrap())
+        });
     }
 }
 

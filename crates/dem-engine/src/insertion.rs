@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::Region;
 use crate::error::EngineError;
 use crate::particles::ParticleSpec;
-use crate::rng::Rng;
+use seeded_rng::Rng;
 
 /// Radii of inserted particles.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -38,7 +38,6 @@ mod materials;
 mod neighbor;
 pub mod observe;
 mod particles;
-mod rng;
 mod simulation;
 pub mod vtk;
 mod wall_contacts;
@@ -51,7 +50,7 @@ pub use grid::Grid;
 pub use materials::{MaterialTable, PairMatrix};
 pub use neighbor::NeighborList;
 pub use particles::{ParticleSpec, Particles};
-pub use rng::Rng;
+pub use seeded_rng::Rng;
 pub use simulation::Simulation;
 pub use walls::{Wall, WallLoad, WallMotion, WallShape};
 
