@@ -2,6 +2,7 @@
 //! library crates. One module per command.
 
 mod bench_bed;
+mod paper_check;
 
 use anyhow::bail;
 use clap::{Parser, Subcommand};
@@ -20,6 +21,8 @@ enum Command {
     Calibrate,
     /// The bed benchmark of shared/bench/bed.md; prints one JSON object.
     BenchBed(bench_bed::BenchBed),
+    /// Recompute every figure of the seed paper that its own tables determine.
+    PaperCheck(paper_check::PaperCheck),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -28,5 +31,6 @@ fn main() -> anyhow::Result<()> {
             bail!("`calibrate` is not built yet: it needs the scenarios and rsm crates (issues 4-6)")
         }
         Command::BenchBed(args) => bench_bed::run(args),
+        Command::PaperCheck(args) => paper_check::run(args),
     }
 }

@@ -100,6 +100,8 @@ pub struct BedReport {
     pub state_hash: String,
     /// Neighbour-list rebuilds during the timed steps.
     pub rebuilds: u64,
+    /// Pairs in the neighbour list at the end (within the skin).
+    pub neighbor_pairs: usize,
 }
 
 /// Runs `settle` untimed steps then `steps` timed ones.
@@ -123,6 +125,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         peak_rss_bytes: None,
         state_hash: format!("{:016x}", state_hash(&sim)),
         rebuilds: sim.rebuild_count() - r0,
+        neighbor_pairs: sim.neighbors().pair_count(),
     })
 }
 

@@ -75,37 +75,46 @@ impl NeighborList {
         let p = inp.particles;
         let n = p.len();
         let chunk = 512;
-        // 1. Candidate partners of every particle, found through the grid.
-        let rows: Vec<Vec<u32>> = (0..n.div_ceil(chunk))
+        // 1. Candidate partners of every particle, found through the grid:
+        //    per chunk one flat list and the row lengths (no per-row
+        //    allocations, which fragment the heap at every rebuild).
+        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(chunk))
             .into_par_iter()
             .map(|c| {
-                let mut out = Vec::new();
-                let mut rows = Vec::new();
+                let mut lens = Vec::with_capacity(chunk);
+                let mut flat = Vec::with_capacity(chunk * 8);
                 for i in c * chunk..((c + 1) * chunk).min(n) {
-                    out.clear();
+                    let row_start = flat.len();
                     let xi = p.position[i];
                     let ri = p.radius[i];
                     let mi = p.material[i];
                     let cc = inp.grid.coords(&xi);
                     inp.grid.for_each_neighbour_cell(cc, |cell| {
                         for &j in inp.grid.cell(cell) {
-                            if (j as usize) <= i {
+                            let ju = j as usize;
+                            if ju <= i {
                                 continue;
                             }
-                            let ju = j as usize;
                             let cut = ri + p.radius[ju] + inp.matrix.gap(mi, p.material[ju]) + inp.skin;
                             if inp.domain.delta(&xi, &p.position[ju]).norm_squared() < cut * cut {
-                                out.push(j);
+                                flat.push(j);
                             }
                         }
                     });
-                    out.sort_unstable();
-                    rows.push(out.clone());
+                    flat[row_start..].sort_unstable();
+                    lens.push((flat.len() - row_start) as u32);
                 }
-                rows
+                (lens, flat)
             })
-            .flatten()
             .collect();
+        let mut rows: Vec<&[u32]> = Vec::with_capacity(n);
+        for (lens, flat) in &chunks {
+            let mut at = 0usize;
+            for &l in lens {
+                rows.push(&flat[at..at + l as usize]);
+                at += l as usize;
+            }
+        }
 
         // 2. Block size: a power of two covering all but the widest spans.
         let mut spans: Vec<u32> =
@@ -152,7 +161,7 @@ impl NeighborList {
         let mut far_idx = Vec::new();
         start.push(0u32);
         for (i, r) in rows.iter().enumerate() {
-            for &j in r {
+            for &j in r.iter() {
                 if (j as usize - i) <= block {
                     partner.push(j);
                 } else {
@@ -171,8 +180,11 @@ impl NeighborList {
             })
             .collect();
         let far = far_idx.iter().map(|&(i, j)| FarPair { i, j, hist: lookup(i, j) }).collect();
-        spans.clear();
-        *self = NeighborList { start, partner, hist, far, block, reference: p.position.clone() };
+        drop(spans);
+        let mut reference = old.reference;
+        reference.clear();
+        reference.extend_from_slice(&p.position);
+        *self = NeighborList { start, partner, hist, far, block, reference };
     }
 
     /// Largest displacement since the last build (m), nearest image.

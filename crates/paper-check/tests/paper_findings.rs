@@ -1,0 +1,77 @@
+//! The findings of `paper-check` on the real data, against numbers computed
+//! independently (numpy/statsmodels in `crates/rsm/tests/fixtures/`).
+
+use paper_check::*;
+
+fn checks() -> Vec<Check> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/paper");
+    run_checks(&load(std::path::Path::new(dir)).unwrap())
+}
+
+fn get<'a>(c: &'a [Check], id: &str) -> &'a Check {
+    c.iter().find(|c| c.id == id).unwrap_or_else(|| panic!("no check {id}"))
+}
+
+#[test]
+fn table3_sign_error_is_found_and_corrected() {
+    let c = checks();
+    let d = get(&c, "table3.design");
+    assert_eq!(d.verdict, Verdict::NotReproduced);
+    assert!(d.reason.contains("run 12 of C"), "{}", d.reason);
+    // numpy: C effect −48.029 as printed, −28.867 corrected; paper −28.93.
+    let e = get(&c, "table4.C.effect");
+    assert!((e.ours.unwrap() + 48.0291).abs() < 1e-3);
+    assert!((e.ours_corrected.unwrap() + 28.8667).abs() < 1e-3);
+}
+
+#[test]
+fn table7_does_not_follow_from_table6() {
+    let c = checks();
+    // statsmodels on Table 6: model SS 36371.35, pure error 9.4654.
+    assert!((get(&c, "table7.Model.ss").ours.unwrap() - 36371.3531).abs() < 1e-3);
+    let pe = get(&c, "table7.pure_error.from_centre_points");
+    assert!((pe.ours.unwrap() - 9.4654).abs() < 1e-3);
+    assert_eq!(pe.verdict, Verdict::NotReproduced);
+    // But Table 7 adds up with itself.
+    assert_eq!(get(&c, "table7.internal.total").verdict, Verdict::Reproduced);
+    assert_eq!(get(&c, "table7.internal.residual").verdict, Verdict::Reproduced);
+    assert_eq!(get(&c, "table7.internal.lack_of_fit_f").verdict, Verdict::Reproduced);
+}
+
+#[test]
+fn optimum_is_the_design_centre_whose_runs_average_27_86() {
+    let c = checks();
+    let t = get(&c, "table6.at_optimum");
+    assert!((t.ours.unwrap() - 27.86).abs() < 1e-9);
+    assert_eq!(t.verdict, Verdict::NotReproduced);
+    assert_eq!(get(&c, "deviation").verdict, Verdict::Reproduced);
+    assert_eq!(get(&c, "eq8.comprehensive_error").verdict, Verdict::Reproduced);
+    assert_eq!(get(&c, "furrow.relative_errors").verdict, Verdict::CannotCheck);
+}
+
+#[test]
+fn sign_fix_finder_is_silent_on_a_clean_design() {
+    let d = doe::plackett_burman(12, 11).unwrap();
+    assert_eq!(find_sign_fix(&d.runs), None);
+    let mut bad = d.runs.clone();
+    bad[4][7] = -bad[4][7];
+    assert_eq!(find_sign_fix(&bad), Some((4, 7)));
+}
+
+#[test]
+fn bad_data_files_name_file_and_field() {
+    let dir = std::env::temp_dir().join(format!("paper-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/paper");
+    let text = std::fs::read_to_string(format!("{src}/paper.json")).unwrap();
+    std::fs::copy(format!("{src}/table6_box_behnken.csv"), dir.join("table6_box_behnken.csv")).unwrap();
+    std::fs::write(dir.join("paper.json"), text.replacen("\"r1_deg\": [17.49, ", "\"r1_deg\": [", 1))
+        .unwrap();
+    let e = load(&dir).unwrap_err().to_string();
+    assert!(e.contains("paper.json") && e.contains("table3_plackett_burman_runs.r1_deg"), "{e}");
+    std::fs::write(dir.join("paper.json"), &text).unwrap();
+    std::fs::write(dir.join("table6_box_behnken.csv"), "run,A,B,C,D,R1\n1,1.2,0.3,x,1.5,26.55\n").unwrap();
+    let e = load(&dir).unwrap_err().to_string();
+    assert!(e.contains("table6_box_behnken.csv") && e.contains("line 2 column 4"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
