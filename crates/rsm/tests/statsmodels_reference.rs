@@ -99,3 +99,27 @@ fn standard_quadratic_model_is_the_formula_one() {
     let m = rsm::Model::quadratic(4);
     assert_eq!(m.formula(), "A + B + C + D + AB + AC + AD + BC + BD + CD + A^2 + B^2 + C^2 + D^2");
 }
+
+#[test]
+fn fit_summary_sequential_sums_add_up_to_the_statsmodels_quadratic_model() {
+    let (x, y) = table6();
+    let s = rsm::fit_summary(4, &x, &y).unwrap();
+    let names: Vec<&str> = s.iter().map(|r| r.source.as_str()).collect();
+    assert_eq!(&names[..3], &["Linear", "2FI", "Quadratic"]);
+    let seq: f64 = s[..3].iter().map(|r| r.sequential_ss).sum();
+    close(
+        seq,
+        reference()["quadratic"]["model_ss"].as_f64().unwrap(),
+        "linear + 2FI + quadratic sequential SS",
+    );
+    assert_eq!(s[0].df + s[1].df + s[2].df, 14);
+    close(
+        s[2].stats.r_squared,
+        reference()["quadratic"]["r_squared"].as_f64().unwrap(),
+        "quadratic R² in the summary",
+    );
+    // The full cubic is aliased on a Box-Behnken design, and says so.
+    if let Some(c) = s.get(3) {
+        assert!(!c.aliased.is_empty(), "cubic terms aliased on a BBD");
+    }
+}
