@@ -38,7 +38,9 @@ impl ContactLaw for HertzMindlinJkr {
         self.jkr.max_gap(pair, r_eff)
     }
 
-    #[inline]
+    // Always inlined: it is the body of the engine's contact loop, and a
+    // call per contact cost ~10 % of the bed benchmark (perf).
+    #[inline(always)]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         HertzNormal.evaluate(ctx);
         self.jkr.evaluate(ctx);

@@ -58,7 +58,15 @@ fn pair_kernel<L: ContactLaw>(
     let cut = ri + rj + s.matrix.gap(mi, mj);
     let dist2 = d.norm_squared();
     if dist2 >= cut * cut || dist2 == 0.0 {
-        *h = ContactHistory::default();
+        // Most neighbours are not in contact: write only when there is
+        // history to forget (saves dirtying a cache line per pair).
+        if h.flags != 0
+            || h.contact_radius != 0.0
+            || h.tangential != Vec3::zeros()
+            || h.rolling != Vec3::zeros()
+        {
+            *h = ContactHistory::default();
+        }
         return None;
     }
     let dist = dist2.sqrt();

@@ -186,17 +186,4 @@ impl NeighborList {
         reference.extend_from_slice(&p.position);
         *self = NeighborList { start, partner, hist, far, block, reference };
     }
-
-    /// Largest displacement since the last build (m), nearest image.
-    pub(crate) fn max_displacement(&self, positions: &[Vec3], domain: &Domain) -> f64 {
-        if self.reference.len() != positions.len() {
-            return f64::INFINITY;
-        }
-        positions
-            .par_chunks(4096)
-            .zip(self.reference.par_chunks(4096))
-            .map(|(x, r)| x.iter().zip(r).map(|(a, b)| domain.delta(a, b).norm_squared()).fold(0.0, f64::max))
-            .reduce(|| 0.0, f64::max)
-            .sqrt()
-    }
 }

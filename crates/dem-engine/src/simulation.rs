@@ -13,6 +13,37 @@ use crate::particles::{ParticleSpec, Particles};
 use crate::wall_contacts::{MeshCandidates, WallContacts};
 use crate::walls::{Wall, WallLoad};
 
+/// Particles per chunk of the integrator's passes (fixed: results never
+/// depend on it, but it bounds the work per task).
+const PASS_CHUNK: usize = 2048;
+
+#[inline]
+fn finite(v: &Vec3) -> bool {
+    v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
+}
+
+/// What the fused drift pass found.
+#[derive(Default, Clone, Copy)]
+struct PassSummary {
+    /// Lowest index of a non-finite particle.
+    bad: Option<usize>,
+    /// Particles that left the domain or entered a removal region.
+    leaving: usize,
+    /// Largest squared displacement since the last build.
+    max_disp2: f64,
+}
+
+impl PassSummary {
+    fn merge(a: Self, b: Self) -> Self {
+        let bad = match (a.bad, b.bad) {
+            (Some(x), Some(y)) => Some(x.min(y)),
+            (x, None) => x,
+            (None, y) => y,
+        };
+        Self { bad, leaving: a.leaving + b.leaving, max_disp2: a.max_disp2.max(b.max_disp2) }
+    }
+}
+
 /// A DEM simulation with contact law `L`.
 ///
 /// Build it with [`Simulation::new`], add particles and walls, then call
@@ -370,43 +401,64 @@ impl<L: ContactLaw> Simulation<L> {
         let dt = self.dt;
         let p = &mut self.particles;
         let domain = self.config.domain;
-        // First half kick and drift.
-        p.velocity
-            .par_iter_mut()
-            .zip(p.omega.par_iter_mut())
-            .zip(p.position.par_iter_mut())
-            .zip(p.force.par_iter().zip(p.torque.par_iter()))
-            .zip(p.mass.par_iter().zip(p.radius.par_iter()))
-            .for_each(|((((v, w), x), (f, t)), (m, r))| {
-                *v += f * (0.5 * dt / m);
-                *w += t * (0.5 * dt / (0.4 * m * r * r));
-                *x += *v * dt;
-                domain.wrap(x);
-            });
+        // First half kick and drift, fused with the per-step bookkeeping
+        // (finiteness, leaving the domain, displacement since the last
+        // build): one pass over the particles instead of four.
+        let regions = &self.config.removal_regions;
+        let reference = &self.neighbors.reference;
+        let have_reference = reference.len() == p.len();
+        let summary = p
+            .velocity
+            .par_chunks_mut(PASS_CHUNK)
+            .zip(p.omega.par_chunks_mut(PASS_CHUNK))
+            .zip(p.position.par_chunks_mut(PASS_CHUNK))
+            .zip(p.force.par_chunks(PASS_CHUNK).zip(p.torque.par_chunks(PASS_CHUNK)))
+            .zip(p.mass.par_chunks(PASS_CHUNK).zip(p.radius.par_chunks(PASS_CHUNK)))
+            .enumerate()
+            .map(|(c, ((((v, w), x), (f, t)), (m, r)))| {
+                let mut out = PassSummary::default();
+                for k in 0..v.len() {
+                    v[k] += f[k] * (0.5 * dt / m[k]);
+                    w[k] += t[k] * (0.5 * dt / (0.4 * m[k] * r[k] * r[k]));
+                    x[k] += v[k] * dt;
+                    domain.wrap(&mut x[k]);
+                    let i = c * PASS_CHUNK + k;
+                    if out.bad.is_none() && !(finite(&x[k]) && finite(&v[k]) && finite(&w[k])) {
+                        out.bad = Some(i);
+                    }
+                    if !domain.contains(&x[k]) || regions.iter().any(|g| g.contains(&x[k])) {
+                        out.leaving += 1;
+                    }
+                    if have_reference {
+                        out.max_disp2 = out.max_disp2.max(domain.delta(&x[k], &reference[i]).norm_squared());
+                    }
+                }
+                out
+            })
+            .reduce(PassSummary::default, PassSummary::merge);
         self.time += dt;
         self.step += 1;
-        self.check_finite()?;
+        if summary.bad.is_some() {
+            return self.check_finite();
+        }
 
-        // Removal of particles that left.
-        let p = &self.particles;
-        let regions = &self.config.removal_regions;
-        let leaving: Vec<bool> = p
-            .position
-            .par_iter()
-            .map(|x| !domain.contains(x) || regions.iter().any(|r| r.contains(x)))
-            .collect();
-        let n_leaving = leaving.iter().filter(|&&l| l).count();
-        // Rebuild when particles or walls moved more than half the skin.
-        let disp = self.neighbors.max_displacement(&p.position, &domain);
+        // Removal of particles that left; rebuild when particles or walls
+        // moved more than half the skin.
+        let disp = if have_reference { summary.max_disp2.sqrt() } else { f64::INFINITY };
         let wall_disp = self
             .walls
             .iter()
             .zip(&self.wall_disp_at_build)
             .map(|(w, d0)| (w.motion.displacement(self.time) - d0).norm())
             .fold(0.0, f64::max);
-        if n_leaving > 0 {
-            self.removed += n_leaving as u64;
-            let keep: Vec<bool> = leaving.iter().map(|l| !l).collect();
+        if summary.leaving > 0 {
+            let p = &self.particles;
+            let keep: Vec<bool> = p
+                .position
+                .iter()
+                .map(|x| domain.contains(x) && !regions.iter().any(|g| g.contains(x)))
+                .collect();
+            self.removed += summary.leaving as u64;
             self.rebuild(false, Some(keep))?;
         } else if self.dirty || disp + wall_disp > 0.5 * self.skin {
             self.dirty = false;
@@ -416,16 +468,26 @@ impl<L: ContactLaw> Simulation<L> {
 
         // Second half kick, with a finiteness check.
         let p = &mut self.particles;
-        p.velocity
-            .par_iter_mut()
-            .zip(p.omega.par_iter_mut())
-            .zip(p.force.par_iter().zip(p.torque.par_iter()))
-            .zip(p.mass.par_iter().zip(p.radius.par_iter()))
-            .for_each(|(((v, w), (f, t)), (m, r))| {
-                *v += f * (0.5 * dt / m);
-                *w += t * (0.5 * dt / (0.4 * m * r * r));
-            });
-        self.check_finite()
+        let bad = p
+            .velocity
+            .par_chunks_mut(PASS_CHUNK)
+            .zip(p.omega.par_chunks_mut(PASS_CHUNK))
+            .zip(p.force.par_chunks(PASS_CHUNK).zip(p.torque.par_chunks(PASS_CHUNK)))
+            .zip(p.mass.par_chunks(PASS_CHUNK).zip(p.radius.par_chunks(PASS_CHUNK)))
+            .map(|(((v, w), (f, t)), (m, r))| {
+                let mut ok = true;
+                for k in 0..v.len() {
+                    v[k] += f[k] * (0.5 * dt / m[k]);
+                    w[k] += t[k] * (0.5 * dt / (0.4 * m[k] * r[k] * r[k]));
+                    ok &= finite(&v[k]) && finite(&w[k]);
+                }
+                !ok
+            })
+            .reduce(|| false, |a, b| a || b);
+        if bad {
+            return self.check_finite();
+        }
+        Ok(())
     }
 
     /// Stops with the first particle (in index order) whose state is not finite.
