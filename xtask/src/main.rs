@@ -2,6 +2,7 @@
 //! library crates. One module per command.
 
 mod bench_bed;
+mod collapse;
 mod paper_check;
 
 use anyhow::bail;
@@ -23,6 +24,8 @@ enum Command {
     BenchBed(bench_bed::BenchBed),
     /// Recompute every figure of the seed paper that its own tables determine.
     PaperCheck(paper_check::PaperCheck),
+    /// Run the lateral-wall collapse once; prints its scalar observables.
+    Collapse(collapse::Collapse),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -32,5 +35,6 @@ fn main() -> anyhow::Result<()> {
         }
         Command::BenchBed(args) => bench_bed::run(args),
         Command::PaperCheck(args) => paper_check::run(args),
+        Command::Collapse(args) => collapse::run(args),
     }
 }

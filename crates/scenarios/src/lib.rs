@@ -1,1 +1,49 @@
-//! Virtual tests: lateral-wall collapse, soil-bin furrow, direct shear (grows in issue 5).
+//! Virtual tests on the DEM engine, each measuring what a laboratory would.
+//!
+//! A scenario is a config (serde, with presets whose defaults are the
+//! paper's set-up), and a `run(model, config, seed) -> Observables` that is
+//! deterministic for a seed. [`Observables`] are named scalars and profiles
+//! with units and provenance, the common currency of calibration and of
+//! comparison with measurements.
+//!
+//! The key design decision: the measurement is part of the scenario and is
+//! stated (the angle of repose is the fitted slope of the surface profile
+//! between 20 % and 80 % of its height, see `surface.rs`), because an angle
+//! of repose depends on how it is measured as much as on the soil.
+//!
+//! Today: the lateral-wall collapse ([`run_collapse`]), and the measurements
+//! of the two scenarios still to come: furrow width and depth from a
+//! cross-section ([`measure_section`], the paper's Fig. 10 and Eq. 8) and
+//! the Mohr-Coulomb fit of a shear test ([`fit_mohr_coulomb`]).
+
+mod collapse;
+mod furrow_section;
+mod mohr_coulomb;
+mod observables;
+mod soil;
+mod surface;
+
+pub use collapse::{run_collapse, CollapseConfig, Fidelity, Release};
+pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
+pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
+pub use observables::{Observables, Profile, Provenance, Scalar};
+pub use soil::{SoilModel, SOIL, WALL};
+pub use surface::{slope_angle, surface_profile, SurfaceProfile};
+
+use thiserror::Error;
+
+/// What can go wrong running a scenario.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    /// A config field is invalid.
+    #[error("{field}: {reason}")]
+    Config {
+        /// The field.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The engine refused or failed.
+    #[error(transparent)]
+    Engine(dem_engine::EngineError),
+}

@@ -1,0 +1,65 @@
+//! The soil model a scenario runs: materials, pair coefficients, laws.
+
+use dem_contact::{HertzMindlinJkr, Material, PairCoefficients};
+use dem_engine::{EngineError, MaterialTable};
+use serde::{Deserialize, Serialize};
+
+/// Material index of the soil in a scenario's table.
+pub const SOIL: u16 = 0;
+/// Material index of the walls (PMMA box, steel opener).
+pub const WALL: u16 = 1;
+
+/// A DEM soil model: what calibration tunes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SoilModel {
+    /// Soil particles. Default: the paper's optimum, G = 1.2 MPa, ν = 0.2,
+    /// ρ = 1661 kg/m³.
+    pub soil: Material,
+    /// Walls. Default: the paper's PMMA, G = 2 MPa, ν = 0.3, ρ = 1180 kg/m³.
+    pub wall: Material,
+    /// Soil-soil coefficients. Default: the paper's optimum, e = 0.3,
+    /// μ_s = 0.3, μ_r = 0.2, γ = 1.5 J/m².
+    pub soil_soil: PairCoefficients,
+    /// Soil-wall coefficients. Default: e = 0.3, μ_s = 0.3, μ_r = 0.2, no
+    /// cohesion (the paper does not give them).
+    pub soil_wall: PairCoefficients,
+    /// Contact laws. Default: Hertz-Mindlin + JKR + constant-torque rolling.
+    pub laws: HertzMindlinJkr,
+}
+
+impl Default for SoilModel {
+    fn default() -> Self {
+        Self {
+            soil: Material { shear_modulus: 1.2e6, poisson_ratio: 0.2, density: 1661.0 },
+            wall: Material::pmma(),
+            soil_soil: PairCoefficients {
+                restitution: 0.3,
+                static_friction: 0.3,
+                rolling_friction: 0.2,
+                surface_energy: 1.5,
+            },
+            soil_wall: PairCoefficients {
+                restitution: 0.3,
+                static_friction: 0.3,
+                rolling_friction: 0.2,
+                surface_energy: 0.0,
+            },
+            laws: HertzMindlinJkr::default(),
+        }
+    }
+}
+
+impl SoilModel {
+    /// The engine's material table: soil is 0, walls are 1.
+    pub fn table(&self) -> Result<MaterialTable, EngineError> {
+        self.soil.validate()?;
+        self.wall.validate()?;
+        self.laws.validate()?;
+        let mut t = MaterialTable::single(self.soil, self.soil_soil);
+        t.add(self.wall);
+        t.set_pair(SOIL, WALL, self.soil_wall);
+        t.set_pair(WALL, WALL, self.soil_wall);
+        Ok(t)
+    }
+}

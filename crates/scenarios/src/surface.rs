@@ -1,0 +1,92 @@
+//! The free-surface profile of a granular bed and the angle of its slope.
+//!
+//! Method (stated, since angles of repose depend on it): the domain is cut
+//! into stations along x, each a bin of width `dx`; at each station the
+//! surface height is the highest particle top (z + r) in the bin, taken per
+//! strip across the width and averaged over the strips that hold
+//! particles. The slope is the part of the profile after the highest
+//! station whose height lies between `low_fraction` and `high_fraction` of
+//! the maximum height; a least-squares line through those stations gives
+//! the angle, `atan(−slope)`.
+
+use serde::{Deserialize, Serialize};
+
+/// Surface heights h(x) at stations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceProfile {
+    /// Station centres along x (m).
+    pub x: Vec<f64>,
+    /// Mean surface height at each station (m); NaN where empty.
+    pub h: Vec<f64>,
+}
+
+/// Computes the surface profile of particles (centres, radii) over
+/// `[x0, x1]` with station width `dx` and `strips` strips across y in
+/// `[y0, y1]`.
+pub fn surface_profile(
+    centres: &[[f64; 3]],
+    radii: &[f64],
+    (x0, x1): (f64, f64),
+    dx: f64,
+    (y0, y1): (f64, f64),
+    strips: usize,
+) -> SurfaceProfile {
+    let n = (((x1 - x0) / dx).round() as usize).max(1);
+    let strips = strips.max(1);
+    let mut top = vec![vec![f64::NAN; strips]; n];
+    for (c, r) in centres.iter().zip(radii) {
+        if c[0] < x0 || c[0] >= x1 || c[1] < y0 || c[1] > y1 {
+            continue;
+        }
+        let i = (((c[0] - x0) / dx) as usize).min(n - 1);
+        let j = ((((c[1] - y0) / (y1 - y0)) * strips as f64) as usize).min(strips - 1);
+        let t = c[2] + r;
+        if top[i][j].is_nan() || t > top[i][j] {
+            top[i][j] = t;
+        }
+    }
+    let x = (0..n).map(|i| x0 + (i as f64 + 0.5) * dx).collect();
+    let h = top
+        .iter()
+        .map(|row| {
+            let v: Vec<f64> = row.iter().copied().filter(|t| !t.is_nan()).collect();
+            if v.is_empty() {
+                f64::NAN
+            } else {
+                v.iter().sum::<f64>() / v.len() as f64
+            }
+        })
+        .collect();
+    SurfaceProfile { x, h }
+}
+
+/// Slope angle (degrees) of the descending part of a profile between the
+/// given fractions of its maximum height; `None` when fewer than three
+/// stations fall in that band.
+pub fn slope_angle(p: &SurfaceProfile, low_fraction: f64, high_fraction: f64) -> Option<f64> {
+    let (imax, hmax) = p
+        .h
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| !h.is_nan())
+        .fold((0, f64::NEG_INFINITY), |a, (i, h)| if *h > a.1 { (i, *h) } else { a });
+    if !hmax.is_finite() || hmax <= 0.0 {
+        return None;
+    }
+    let pts: Vec<(f64, f64)> = (imax..p.x.len())
+        .filter(|&i| !p.h[i].is_nan() && p.h[i] >= low_fraction * hmax && p.h[i] <= high_fraction * hmax)
+        .map(|i| (p.x[i], p.h[i]))
+        .collect();
+    if pts.len() < 3 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    if sxx == 0.0 {
+        return None;
+    }
+    Some((-sxy / sxx).atan().to_degrees())
+}

@@ -1,0 +1,95 @@
+//! The collapse scenario: measurement on synthetic heaps, physics trends,
+//! bad configs.
+
+use scenarios::*;
+
+/// Particles filling the region under a heap with a known slope.
+fn synthetic_heap(angle_deg: f64) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let r = 2.5e-3;
+    let d = 2.0 * r;
+    let (crest_x, crest_h) = (0.05, 0.06);
+    let tan = angle_deg.to_radians().tan();
+    let mut c = Vec::new();
+    let mut x = r;
+    while x < 0.2 {
+        let top = if x < crest_x { crest_h } else { crest_h - tan * (x - crest_x) };
+        let mut y = r;
+        while y < 0.03 {
+            let mut z = r;
+            while z + r <= top {
+                c.push([x, y, z]);
+                z += d;
+            }
+            // One particle whose top sits exactly on the surface line.
+            if top - r > 0.0 {
+                c.push([x, y, top - r]);
+            }
+            y += d;
+        }
+        x += r / 2.0;
+    }
+    let radii = vec![r; c.len()];
+    (c, radii)
+}
+
+#[test]
+fn synthetic_heap_slope_is_recovered_within_half_a_degree() {
+    for angle in [25.0, 40.0, 53.0, 65.0] {
+        let (c, r) = synthetic_heap(angle);
+        let p = surface_profile(&c, &r, (0.0, 0.2), 2.5e-3, (0.0, 0.03), 3);
+        let got = slope_angle(&p, 0.2, 0.8).unwrap();
+        assert!((got - angle).abs() < 0.5, "heap at {angle}°: measured {got}°");
+    }
+}
+
+fn test_run(model: &SoilModel) -> Observables {
+    run_collapse(model, &CollapseConfig::preset(Fidelity::Test), 1).unwrap()
+}
+
+#[test]
+fn angle_grows_with_friction_and_the_block_stands_at_high_cohesion() {
+    let mut loose = SoilModel::default();
+    loose.soil_soil.surface_energy = 0.0;
+    loose.soil_soil.static_friction = 0.1;
+    loose.soil_soil.rolling_friction = 0.02;
+    let mut rough = loose.clone();
+    rough.soil_soil.static_friction = 0.6;
+    rough.soil_soil.rolling_friction = 0.3;
+    let a_loose = test_run(&loose);
+    let a_rough = test_run(&rough);
+    let (al, ar) = (a_loose.get("angle_of_repose").unwrap(), a_rough.get("angle_of_repose").unwrap());
+    assert!(a_loose.get("stands") == Some(0.0), "a cohesionless, slippery block flows");
+    eprintln!("test preset: loose {al:.2}°, rough {ar:.2}°");
+    assert!(al.is_finite() && ar.is_finite() && ar > al + 5.0, "loose {al}°, rough {ar}°");
+    let mut sticky = SoilModel::default();
+    sticky.soil_soil.surface_energy = 4.0; // the paper's highest level
+    let s = test_run(&sticky);
+    assert_eq!(s.get("angle_of_repose"), Some(90.0), "{:?}", s.scalars);
+    assert_eq!(s.get("particles_lost"), Some(0.0));
+}
+
+#[test]
+fn collapse_is_deterministic_for_a_seed() {
+    let m = SoilModel::default();
+    let a = test_run(&m);
+    let b = test_run(&m);
+    // Debug text compares NaN stations (empty bins) as equal, bit for bit
+    // elsewhere.
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+}
+
+#[test]
+fn bad_configs_name_the_field() {
+    let m = SoilModel::default();
+    let mut c = CollapseConfig::preset(Fidelity::Test);
+    c.box_width = 0.001;
+    let e = run_collapse(&m, &c, 1).unwrap_err().to_string();
+    assert!(e.starts_with("box_width"), "{e}");
+    let mut c = CollapseConfig::preset(Fidelity::Test);
+    c.particles = 1_000_000;
+    let e = run_collapse(&m, &c, 1).unwrap_err().to_string();
+    assert!(e.starts_with("particles"), "{e}");
+    let mut c = CollapseConfig::preset(Fidelity::Test);
+    c.release = Release::Lift { speed: -1.0 };
+    assert!(run_collapse(&m, &c, 1).unwrap_err().to_string().starts_with("release.speed"));
+}

@@ -1,0 +1,50 @@
+//! `cargo xtask collapse`: run the lateral-wall collapse once and print its observables.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use scenarios::{run_collapse, CollapseConfig, Fidelity, SoilModel};
+
+/// Arguments of `collapse`.
+#[derive(Args)]
+pub struct Collapse {
+    /// Fidelity preset.
+    #[arg(long, value_enum, default_value_t = Level::Quick)]
+    fidelity: Level,
+    /// Soil model as JSON (scenarios::SoilModel); default: the paper's optimum.
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Seed of the particle factory.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Level {
+    Paper,
+    Quick,
+    Test,
+}
+
+pub fn run(args: Collapse) -> anyhow::Result<()> {
+    let model: SoilModel = match &args.model {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            serde_json::from_str(&text).with_context(|| format!("{}: not a soil model", p.display()))?
+        }
+        None => SoilModel::default(),
+    };
+    let f = match args.fidelity {
+        Level::Paper => Fidelity::Paper,
+        Level::Quick => Fidelity::Quick,
+        Level::Test => Fidelity::Test,
+    };
+    let t0 = std::time::Instant::now();
+    let mut obs = run_collapse(&model, &CollapseConfig::preset(f), args.seed)?;
+    obs.provenance.fidelity = format!("{f:?}").to_lowercase();
+    obs.scalar("wall_clock_seconds", t0.elapsed().as_secs_f64(), "s");
+    obs.profiles.clear();
+    println!("{}", serde_json::to_string(&obs.scalars)?);
+    Ok(())
+}
