@@ -17,15 +17,20 @@ fn write_atomic(path: &Path, text: &str) -> Result<(), EngineError> {
     std::fs::rename(&tmp, path).map_err(io)
 }
 
+/// The XML prologue of an unstructured grid piece.
+fn header(s: &mut String, points: usize, cells: usize) {
+    let _ = writeln!(s, r#"<?xml version="1.0"?>"#);
+    let _ = writeln!(s, r#"<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">"#);
+    let _ = writeln!(s, r#"<UnstructuredGrid><Piece NumberOfPoints="{points}" NumberOfCells="{cells}">"#);
+    let _ = writeln!(s, r#"<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">"#);
+}
+
 /// Writes particles as VTK vertices with radius, velocity, angular
 /// velocity, id and material as point data.
 pub fn write_particles(path: &Path, p: &Particles) -> Result<(), EngineError> {
     let n = p.len();
     let mut s = String::new();
-    let _ = writeln!(s, r#"<?xml version="1.0"?>"#);
-    let _ = writeln!(s, r#"<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">"#);
-    let _ = writeln!(s, r#"<UnstructuredGrid><Piece NumberOfPoints="{n}" NumberOfCells="{n}">"#);
-    let _ = writeln!(s, r#"<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">"#);
+    header(&mut s, n, n);
     for x in &p.position {
         let _ = writeln!(s, "{} {} {}", x.x, x.y, x.z);
     }
@@ -72,10 +77,7 @@ pub fn write_particles(path: &Path, p: &Particles) -> Result<(), EngineError> {
 pub fn write_mesh(path: &Path, mesh: &TriMesh, offset: Vec3) -> Result<(), EngineError> {
     let (nv, nt) = (mesh.vertices.len(), mesh.triangles.len());
     let mut s = String::new();
-    let _ = writeln!(s, r#"<?xml version="1.0"?>"#);
-    let _ = writeln!(s, r#"<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">"#);
-    let _ = writeln!(s, r#"<UnstructuredGrid><Piece NumberOfPoints="{nv}" NumberOfCells="{nt}">"#);
-    let _ = writeln!(s, r#"<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">"#);
+    header(&mut s, nv, nt);
     for v in &mesh.vertices {
         let x = v + offset;
         let _ = writeln!(s, "{} {} {}", x.x, x.y, x.z);

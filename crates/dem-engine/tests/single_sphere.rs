@@ -19,6 +19,12 @@ fn sim(c: PairCoefficients, rolling: RollingResistance, gravity: f64) -> Simulat
     Simulation::new(config, law, MaterialTable::single(Material::default(), c)).unwrap()
 }
 
+/// Overlap at which a sphere of radius R rests on the floor under gravity g.
+fn resting_overlap(s: &Simulation, g: f64) -> f64 {
+    let weight = 4.0 / 3.0 * std::f64::consts::PI * R.powi(3) * 1661.0 * g;
+    (3.0 * weight / (4.0 * s.pair_matrix().get(0, 0).e_star * R.sqrt())).powf(2.0 / 3.0)
+}
+
 fn drop_and_measure(wall: Wall, e: f64) -> f64 {
     let c =
         PairCoefficients { restitution: e, static_friction: 0.0, rolling_friction: 0.0, surface_energy: 0.0 };
@@ -80,9 +86,7 @@ fn sliding_sphere_starts_rolling_at_five_sevenths() {
     let mut s = sim(c, RollingResistance::None, g);
     s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
     // Rest it on the floor first.
-    let delta = (3.0 * (4.0 / 3.0 * std::f64::consts::PI * R.powi(3) * 1661.0) * g
-        / (4.0 * s.pair_matrix().get(0, 0).e_star * R.sqrt()))
-    .powf(2.0 / 3.0);
+    let delta = resting_overlap(&s, g);
     let u0 = 0.2;
     let mut p = ParticleSpec::at_rest(Vec3::new(0.0, 0.0, R - delta), R, 0);
     p.velocity = Vec3::new(u0, 0.0, 0.0);
@@ -116,9 +120,7 @@ fn rolling_sphere_stops_at_closed_form_distance() {
     };
     let mut s = sim(c, RollingResistance::ConstantTorque, g);
     s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
-    let delta = (3.0 * (4.0 / 3.0 * std::f64::consts::PI * R.powi(3) * 1661.0) * g
-        / (4.0 * s.pair_matrix().get(0, 0).e_star * R.sqrt()))
-    .powf(2.0 / 3.0);
+    let delta = resting_overlap(&s, g);
     let v0 = 0.1;
     let mut p = ParticleSpec::at_rest(Vec3::new(0.0, 0.0, R - delta), R, 0);
     p.velocity = Vec3::new(v0, 0.0, 0.0);

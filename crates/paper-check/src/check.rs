@@ -39,21 +39,11 @@ impl Check {
     /// Compares `ours` with a `paper` value printed with `decimals` decimals.
     pub fn compare(id: &str, what: &str, paper: f64, ours: f64, decimals: i32, reason_if_not: &str) -> Self {
         let tol = 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9) + 1e-12;
-        let ok = (ours - paper).abs() <= tol;
-        Self {
-            id: id.into(),
-            what: what.into(),
-            paper: Some(paper),
-            ours: Some(ours),
-            ours_corrected: None,
-            difference: Some(ours - paper),
-            verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
-            reason: if ok {
-                format!("equal to the {decimals} printed decimals")
-            } else {
-                reason_if_not.to_string()
-            },
+        let mut c = Self::compare_within(id, what, paper, ours, tol, reason_if_not);
+        if c.verdict == Verdict::Reproduced {
+            c.reason = format!("equal to the {decimals} printed decimals");
         }
+        c
     }
 
     /// Compares with an explicit absolute tolerance (printed rounding plus
@@ -80,29 +70,6 @@ impl Check {
             } else {
                 reason_if_not.to_string()
             },
-        }
-    }
-
-    /// Compares to a relative tolerance (for figures whose printed digits
-    /// exceed what the tables' own rounding allows).
-    pub fn compare_relative(
-        id: &str,
-        what: &str,
-        paper: f64,
-        ours: f64,
-        rel: f64,
-        reason_if_not: &str,
-    ) -> Self {
-        let ok = (ours - paper).abs() <= rel * paper.abs();
-        Self {
-            id: id.into(),
-            what: what.into(),
-            paper: Some(paper),
-            ours: Some(ours),
-            ours_corrected: None,
-            difference: Some(ours - paper),
-            verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
-            reason: if ok { format!("equal within {:.1} %", rel * 100.0) } else { reason_if_not.to_string() },
         }
     }
 
