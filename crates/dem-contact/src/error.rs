@@ -19,14 +19,6 @@ pub enum ContactError {
         /// What the value must satisfy.
         reason: &'static str,
     },
-    /// A material index does not exist in a material table.
-    #[error("material index {index} is out of range (table has {len} materials)")]
-    UnknownMaterial {
-        /// The rejected index.
-        index: usize,
-        /// Number of materials in the table.
-        len: usize,
-    },
 }
 
 /// Checks `value` is finite and strictly positive.

@@ -3,10 +3,8 @@
 use dem_contact::*;
 
 fn field_of(e: ContactError) -> &'static str {
-    match e {
-        ContactError::InvalidParameter { field, .. } => field,
-        other => panic!("unexpected {other:?}"),
-    }
+    let ContactError::InvalidParameter { field, .. } = e;
+    field
 }
 
 #[test]

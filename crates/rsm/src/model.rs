@@ -71,14 +71,12 @@ impl Model {
         self.terms.iter().filter(|t| !t.is_intercept()).map(Term::name).collect::<Vec<_>>().join(" + ")
     }
 
-    fn with(k: usize, degree: u32, interactions: bool) -> Self {
+    /// Every term of degree 1 to `degree`, in Design-Expert's order.
+    fn with(k: usize, degree: u32) -> Self {
         let mut terms = vec![Term::intercept(k)];
         let mut all = Vec::new();
         enumerate(k, degree, &mut vec![0; k], 0, &mut all);
         all.retain(|t| t.degree() >= 1);
-        if !interactions {
-            all.retain(|t| t.powers.iter().filter(|&&p| p > 0).count() <= 1 || t.degree() <= 1);
-        }
         all.sort_by(design_expert_order);
         terms.extend(all);
         Self { k, terms }
@@ -86,24 +84,24 @@ impl Model {
 
     /// Intercept and main effects.
     pub fn linear(k: usize) -> Self {
-        Self::with(k, 1, true)
+        Self::with(k, 1)
     }
 
     /// Linear plus two-factor interactions.
     pub fn two_fi(k: usize) -> Self {
-        let mut m = Self::with(k, 2, true);
+        let mut m = Self::with(k, 2);
         m.terms.retain(|t| t.powers.iter().all(|&p| p <= 1));
         m
     }
 
     /// Full quadratic: 2FI plus squares.
     pub fn quadratic(k: usize) -> Self {
-        Self::with(k, 2, true)
+        Self::with(k, 2)
     }
 
     /// Full cubic: every term of degree ≤ 3.
     pub fn cubic(k: usize) -> Self {
-        Self::with(k, 3, true)
+        Self::with(k, 3)
     }
 
     /// Number of terms including the intercept.
@@ -111,7 +109,8 @@ impl Model {
         self.terms.len()
     }
 
-    /// Whether the model has only... never: it always has the intercept.
+    /// Whether the model has no terms (never for a built model: the intercept
+    /// is always there).
     pub fn is_empty(&self) -> bool {
         self.terms.is_empty()
     }

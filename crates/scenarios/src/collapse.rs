@@ -11,7 +11,7 @@ use dem_contact::Vec3;
 use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
 use dem_engine::observe::SettleDetector;
 use dem_engine::walls::TriMesh;
-use dem_engine::{Domain, EngineError, Region, SimConfig, Simulation, Wall, WallMotion};
+use dem_engine::{Domain, Region, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
 use crate::observables::{Observables, Profile, Provenance};
@@ -254,10 +254,4 @@ pub fn run_collapse(
         Profile { x: profile.x, y: profile.h, x_unit: "m".into(), y_unit: "m".into() },
     );
     Ok(obs)
-}
-
-impl From<EngineError> for ScenarioError {
-    fn from(e: EngineError) -> Self {
-        ScenarioError::Engine(e)
-    }
 }

@@ -45,5 +45,5 @@ pub enum ScenarioError {
     },
     /// The engine refused or failed.
     #[error(transparent)]
-    Engine(dem_engine::EngineError),
+    Engine(#[from] dem_engine::EngineError),
 }

@@ -69,11 +69,11 @@ mod tests {
     fn stream_is_fixed_for_a_seed() {
         // The first outputs for seed 0 are part of the reproducibility
         // contract: a change here changes every seeded result downstream.
+        // Reference values from an independent Python transcription of
+        // SplitMix64 seeding and xoshiro256** (Blackman & Vigna).
         let mut a = Rng::new(0);
-        let mut b = Rng::new(0);
         let xs: Vec<u64> = (0..4).map(|_| a.next_u64()).collect();
-        let ys: Vec<u64> = (0..4).map(|_| b.next_u64()).collect();
-        assert_eq!(xs, ys);
+        assert_eq!(xs, vec![0x99ec5f36cb75f2b4, 0xbf6e1f784956452a, 0x1a5f849d4933e6e0, 0x6aa594f1262d2d2c]);
         assert_ne!(Rng::new(1).next_u64(), xs[0]);
     }
 
