@@ -13,7 +13,9 @@
 //! screening with dummy-factor error ([`screen`]), backward elimination
 //! that keeps hierarchy ([`backward_eliminate`]), diagnostics and Box-Cox,
 //! the equation in actual units ([`actual_equation`]), and optimisation
-//! towards a target inside the design region ([`hit_target`], [`canonical`]).
+//! towards a target inside the design region ([`hit_target`], [`canonical`]),
+//! and the censored-normal (Tobit) fit for responses that saturate, such as
+//! an angle of repose of 90° when the block stands ([`censored_fit`]).
 //!
 //! The key design decision: one least-squares routine. Every sum of squares
 //! — partial, sequential, lack of fit — is a difference of residual sums
@@ -22,6 +24,7 @@
 //! `tests/fixtures/`) checks them all at once.
 
 mod anova;
+mod censored;
 mod diagnostics;
 mod dist;
 mod equation;
@@ -34,6 +37,7 @@ mod screening;
 mod term;
 
 pub use anova::{anova, fit_statistics, fit_summary, pure_error, Anova, AnovaRow, FitStatistics, SummaryRow};
+pub use censored::{censored_backward_eliminate, censored_fit, lr_tests, CensoredFit, LrTest};
 pub use diagnostics::{box_cox, diagnostics, BoxCox, Diagnostics};
 pub use dist::{f_pvalue, t_critical, t_pvalue};
 pub use equation::{actual_equation, eval_equation, Coding};
