@@ -3,8 +3,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use clap::{Args, ValueEnum};
-use scenarios::{run_collapse, CollapseConfig, Fidelity, SoilModel};
+use clap::Args;
+use scenarios::{run_collapse, CollapseConfig, SoilModel};
+
+use crate::fidelity::Level;
 
 /// Arguments of `collapse`.
 #[derive(Args)]
@@ -20,13 +22,6 @@ pub struct Collapse {
     seed: u64,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum Level {
-    Paper,
-    Quick,
-    Test,
-}
-
 pub fn run(args: Collapse) -> anyhow::Result<()> {
     let model: SoilModel = match &args.model {
         Some(p) => {
@@ -35,11 +30,7 @@ pub fn run(args: Collapse) -> anyhow::Result<()> {
         }
         None => SoilModel::default(),
     };
-    let f = match args.fidelity {
-        Level::Paper => Fidelity::Paper,
-        Level::Quick => Fidelity::Quick,
-        Level::Test => Fidelity::Test,
-    };
+    let f = args.fidelity.preset();
     let t0 = std::time::Instant::now();
     let mut obs = run_collapse(&model, &CollapseConfig::preset(f), args.seed)?;
     obs.provenance.fidelity = format!("{f:?}").to_lowercase();

@@ -2,10 +2,11 @@
 //! library crates. One module per command.
 
 mod bench_bed;
+mod calibrate;
 mod collapse;
+mod fidelity;
 mod paper_check;
 
-use anyhow::bail;
 use clap::{Parser, Subcommand};
 
 /// Project commands.
@@ -18,8 +19,11 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Calibrate the soil model to the measured angle of repose (issue 6).
-    Calibrate,
+    /// Calibrate the soil model to the measured angle of repose: screening,
+    /// steepest ascent, Box-Behnken, solve, verification.
+    Calibrate(calibrate::Calibrate),
+    /// Execute one job file written by `--emit-jobs` into its cache.
+    RunJob(calibrate::RunJob),
     /// The bed benchmark of shared/bench/bed.md; prints one JSON object.
     BenchBed(bench_bed::BenchBed),
     /// Recompute every figure of the seed paper that its own tables determine.
@@ -30,9 +34,8 @@ enum Command {
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
-        Command::Calibrate => {
-            bail!("`calibrate` is not built yet: it needs the scenarios and rsm crates (issues 4-6)")
-        }
+        Command::Calibrate(args) => calibrate::run(args),
+        Command::RunJob(args) => calibrate::run_one(args),
         Command::BenchBed(args) => bench_bed::run(args),
         Command::PaperCheck(args) => paper_check::run(args),
         Command::Collapse(args) => collapse::run(args),

@@ -44,7 +44,7 @@ pub use equation::{actual_equation, eval_equation, Coding};
 pub use error::RsmError;
 pub use fit::{fit, Fit, RANK_TOLERANCE};
 pub use model::{factor_names, Model};
-pub use optimize::{canonical, hit_target, target_desirability, Canonical, Solution};
+pub use optimize::{canonical, hit_target, hit_target_with, target_desirability, Canonical, Solution};
 pub use reduction::{backward_eliminate, Reduction};
 pub use screening::{screen, Effect, Screening};
 pub use term::{factor_letter, Term};

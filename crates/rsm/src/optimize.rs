@@ -134,7 +134,27 @@ pub fn hit_target(
     starts: usize,
     min_separation: f64,
 ) -> Result<Vec<Solution>, RsmError> {
-    let k = f.model.k;
+    hit_target_with(&|x| f.predict(x), f.model.k, target, low, high, starts, min_separation)
+}
+
+/// [`hit_target`] for any surface `predict` over the coded box [−1, 1]^k
+/// (a censored fit's latent prediction, for instance).
+pub fn hit_target_with(
+    predict: &dyn Fn(&[f64]) -> f64,
+    k: usize,
+    target: f64,
+    low: f64,
+    high: f64,
+    starts: usize,
+    min_separation: f64,
+) -> Result<Vec<Solution>, RsmError> {
+    struct P<'a>(&'a dyn Fn(&[f64]) -> f64);
+    impl P<'_> {
+        fn predict(&self, x: &[f64]) -> f64 {
+            (self.0)(x)
+        }
+    }
+    let f = P(predict);
     if !(low <= target && target <= high) {
         return Err(RsmError::Mismatch(format!("target {target} outside [{low}, {high}]")));
     }

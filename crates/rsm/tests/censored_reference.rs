@@ -33,7 +33,12 @@ fn check(case: &str, k: usize) {
     let se = floats(&v["std_errors"]);
     for j in 0..b.len() {
         assert!((f.coefficients[j] - b[j]).abs() < 1e-4 * b[j].abs().max(1.0), "{case} b{j}");
-        assert!((f.std_errors[j] - se[j]).abs() < 2e-3 * se[j], "{case} se{j}: {} vs {}", f.std_errors[j], se[j]);
+        assert!(
+            (f.std_errors[j] - se[j]).abs() < 2e-3 * se[j],
+            "{case} se{j}: {} vs {}",
+            f.std_errors[j],
+            se[j]
+        );
     }
     let sigma = v["sigma"].as_f64().unwrap();
     assert!((f.sigma - sigma).abs() < 1e-5 * sigma);

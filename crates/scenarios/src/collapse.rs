@@ -71,6 +71,14 @@ pub struct CollapseConfig {
     pub settle_max_time: f64,
     /// Shortest and longest flow time after the release (s).
     pub flow_time: (f64, f64),
+    /// The heap is also at rest when no station of its surface profile, nor
+    /// its front, moved more than `rest_tolerance` (m) over `rest_window`
+    /// (s): the measured shape has stopped changing even if a few grains
+    /// still creep (the kinetic-energy detector alone can wait for them
+    /// until `flow_time.1`).
+    pub rest_window: f64,
+    /// See `rest_window` (m).
+    pub rest_tolerance: f64,
     /// Station width of the surface profile (m).
     pub station_width: f64,
     /// Band of the maximum height over which the slope is fitted.
@@ -93,14 +101,22 @@ impl CollapseConfig {
             release: Release::Remove,
             settle: SettleDetector::default(),
             settle_max_time: 2.0,
-            flow_time: (0.3, 3.0),
+            flow_time: (0.2, 3.0),
+            rest_window: 0.1,
+            rest_tolerance: 0.25e-3,
             station_width: 5e-3,
             slope_band: (0.2, 0.8),
             time_step: None,
         };
         match f {
             Fidelity::Paper => paper,
-            Fidelity::Quick => Self { box_width: 0.025, periodic_width: true, particles: 2000, ..paper },
+            Fidelity::Quick => Self {
+                box_width: 0.025,
+                periodic_width: true,
+                particles: 2000,
+                flow_time: (0.2, 1.5),
+                ..paper
+            },
             Fidelity::Test => Self {
                 box_length: 0.05,
                 box_width: 0.02,
@@ -109,7 +125,7 @@ impl CollapseConfig {
                 particles: 300,
                 runout_length: 0.06,
                 settle_max_time: 1.0,
-                flow_time: (0.2, 1.5),
+                flow_time: (0.2, 1.0),
                 ..paper
             },
         }
@@ -144,6 +160,12 @@ impl CollapseConfig {
         if !(self.runout_length.is_finite() && self.runout_length > 0.0) {
             return bad("runout_length", "must be > 0".into());
         }
+        if !(self.flow_time.0 >= 0.0 && self.flow_time.0 <= self.flow_time.1) {
+            return bad("flow_time", "must satisfy 0 <= shortest <= longest".into());
+        }
+        if !(self.rest_window > 0.0 && self.rest_tolerance > 0.0) {
+            return bad("rest_window", "rest_window and rest_tolerance must be > 0".into());
+        }
         if let Release::Lift { speed } = self.release {
             if !(speed.is_finite() && speed > 0.0) {
                 return bad("release.speed", format!("{speed} must be > 0"));
@@ -153,6 +175,28 @@ impl CollapseConfig {
             return bad("slope_band", "must satisfy 0 <= low < high <= 1".into());
         }
         Ok(())
+    }
+}
+
+/// Why the flow phase ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RestReason {
+    /// The longest flow time ran out.
+    None,
+    /// The settle detector's kinetic-energy threshold.
+    KineticEnergy,
+    /// The surface profile and front stopped moving.
+    ShapeFrozen,
+}
+
+impl RestReason {
+    /// As an observable: 0 not at rest, 1 by kinetic energy, 2 by shape.
+    fn code(self) -> f64 {
+        match self {
+            RestReason::None => 0.0,
+            RestReason::KineticEnergy => 1.0,
+            RestReason::ShapeFrozen => 2.0,
+        }
     }
 }
 
@@ -171,20 +215,31 @@ pub fn run_collapse(
     let y_margin = if cfg.periodic_width { 0.0 } else { 0.01 };
     let domain = Domain {
         min: [-0.01, -y_margin, -0.01],
-        max: [l + cfg.runout_length, w + y_margin, fill_height + 0.02],
+        max: [l + cfg.runout_length, w + y_margin, 2.0 * fill_height + 0.02],
         periodic: [false, cfg.periodic_width, false],
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
     let mut sim = Simulation::new(config, model.laws, model.table()?)?;
-    let fill = RandomFill {
-        region: Region { min: [0.0, 0.0, 0.0], max: [l, w, fill_height] },
-        sizes: SizeDistribution::Mono { radius: r },
-        material: SOIL,
-        target: FillTarget::Count(cfg.particles),
-        seed,
-        max_attempts: 200_000,
+    // Random sequential addition near 0.3 can jam in a thin slice for an
+    // unlucky seed: the region then grows by a quarter and the factory
+    // retries (deterministic, and only for the seeds that need it).
+    let mut region_height = fill_height;
+    let specs = loop {
+        let fill = RandomFill {
+            region: Region { min: [0.0, 0.0, 0.0], max: [l, w, region_height] },
+            sizes: SizeDistribution::Mono { radius: r },
+            material: SOIL,
+            target: FillTarget::Count(cfg.particles),
+            seed,
+            max_attempts: 200_000,
+        };
+        match fill.generate() {
+            Ok(s) => break s,
+            Err(_) if region_height < 2.0 * fill_height => region_height *= 1.25,
+            Err(e) => return Err(e.into()),
+        }
     };
-    sim.add_particles(&fill.generate()?)?;
+    sim.add_particles(&specs)?;
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;
     if !cfg.periodic_width {
@@ -210,29 +265,73 @@ pub fn run_collapse(
             ..Default::default()
         },
     };
-    let at_rest = cfg.settle.run_until_settled(
-        &mut sim,
-        every,
-        t_release + cfg.flow_time.0,
-        t_release + cfg.flow_time.1,
-    )?;
-    let p = sim.particles();
-    let centres: Vec<[f64; 3]> = p.position.iter().map(|x| [x.x, x.y, x.z]).collect();
-    let front = p.position.iter().zip(&p.radius).map(|(x, r)| x.x + r).fold(f64::NEG_INFINITY, f64::max);
     let strips = ((w / (4.0 * r)).floor() as usize).max(1);
-    let profile = surface_profile(
-        &centres,
-        &p.radius,
-        (0.0, l + cfg.runout_length),
-        cfg.station_width,
-        (0.0, w),
-        strips,
-    );
+    let measure = |sim: &Simulation<_>| {
+        let p = sim.particles();
+        let centres: Vec<[f64; 3]> = p.position.iter().map(|x| [x.x, x.y, x.z]).collect();
+        let front = p.position.iter().zip(&p.radius).map(|(x, r)| x.x + r).fold(f64::NEG_INFINITY, f64::max);
+        let profile = surface_profile(
+            &centres,
+            &p.radius,
+            (0.0, l + cfg.runout_length),
+            cfg.station_width,
+            (0.0, w),
+            strips,
+        );
+        (front, profile)
+    };
+    // Flow until the kinetic energy says rest, or the measured shape stops
+    // changing over a window, or the longest flow time.
+    let window_steps = ((cfg.rest_window / sim.time_step()).ceil() as u64).max(every);
+    let mut last = measure(&sim);
+    let mut last_time = sim.time();
+    let mut rest = RestReason::None;
+    while sim.time() < t_release + cfg.flow_time.1 {
+        sim.run(every)?;
+        let elapsed = sim.time() - t_release;
+        if elapsed >= cfg.flow_time.0 && cfg.settle.is_settled(&sim) {
+            rest = RestReason::KineticEnergy;
+            break;
+        }
+        if sim.step_count() % window_steps < every {
+            let now = measure(&sim);
+            let moved = now
+                .1
+                .h
+                .iter()
+                .zip(&last.1.h)
+                .map(|(a, b)| match (a.is_nan(), b.is_nan()) {
+                    (true, true) => 0.0,
+                    (false, false) => (a - b).abs(),
+                    _ => f64::INFINITY,
+                })
+                .fold((now.0 - last.0).abs(), f64::max);
+            let spanned = sim.time() - last_time >= cfg.rest_window * 0.999;
+            if elapsed >= cfg.flow_time.0 && spanned && moved < cfg.rest_tolerance {
+                rest = RestReason::ShapeFrozen;
+                break;
+            }
+            last = now;
+            last_time = sim.time();
+        }
+    }
+    let p = sim.particles();
+    let (front, profile) = measure(&sim);
     // The block stands when the front moved less than two stations past
     // the wall: the station grid cannot resolve a slope there, and a few
-    // grains dropping off a vertical face are not a heap.
-    let stands = front < l + 2.0 * cfg.station_width.max(2.0 * r);
-    let angle = if stands { Some(90.0) } else { slope_angle(&profile, cfg.slope_band.0, cfg.slope_band.1) };
+    // grains dropping off a vertical face are not a heap. A face that moved
+    // a little further but is too steep to hold three stations in the
+    // slope band is steeper than the band can measure: by the paper's
+    // convention (its Tables 3 and 6) that is a standing block too.
+    let two_stations = 2.0 * cfg.station_width.max(2.0 * r);
+    let mut stands = front < l + two_stations;
+    let mut angle = if stands { None } else { slope_angle(&profile, cfg.slope_band.0, cfg.slope_band.1) };
+    if angle.is_none() && front < l + 2.5 * two_stations {
+        stands = true;
+    }
+    if stands {
+        angle = Some(90.0);
+    }
     let inputs = serde_json::json!({ "model": model, "config": cfg });
     let mut obs = Observables::new(Provenance {
         scenario: "lateral-wall collapse".into(),
@@ -246,7 +345,7 @@ pub fn run_collapse(
     obs.scalar("runout_length", (front - l).max(0.0), "m");
     obs.scalar("time_to_rest", sim.time() - t_release, "s");
     obs.scalar("settled_before_release", if settled { 1.0 } else { 0.0 }, "");
-    obs.scalar("at_rest_after_release", if at_rest { 1.0 } else { 0.0 }, "");
+    obs.scalar("at_rest_after_release", rest.code(), "");
     obs.scalar("particles", p.len() as f64, "");
     obs.scalar("particles_lost", sim.removed_count() as f64, "");
     obs.profiles.insert(

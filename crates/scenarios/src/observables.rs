@@ -6,10 +6,26 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+/// JSON has no NaN: serde_json writes it as `null`; these read `null` back
+/// as NaN, so that an unmeasured value survives a round trip (the run cache
+/// depends on it).
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer};
+
+    pub fn one<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+
+    pub fn many<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<Option<f64>>::deserialize(d)?.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+    }
+}
+
 /// A scalar observable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scalar {
-    /// Value, in `unit`.
+    /// Value, in `unit` (NaN, written `null`, when it could not be measured).
+    #[serde(deserialize_with = "nan_as_null::one")]
     pub value: f64,
     /// Unit ("deg", "m", "s", "N").
     pub unit: String,
@@ -19,8 +35,10 @@ pub struct Scalar {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Profile {
     /// Stations.
+    #[serde(deserialize_with = "nan_as_null::many")]
     pub x: Vec<f64>,
-    /// Values at the stations (NaN where nothing was found).
+    /// Values at the stations (NaN, written `null`, where nothing was found).
+    #[serde(deserialize_with = "nan_as_null::many")]
     pub y: Vec<f64>,
     /// Unit of x.
     pub x_unit: String,

@@ -44,3 +44,28 @@ fn mohr_coulomb_returns_the_known_angle_and_cohesion() {
     assert!((m.cohesion_force(area) - 12.76).abs() < 0.01, "{}", m.cohesion_force(area));
     assert!(fit_mohr_coulomb(&pts[..1]).is_none());
 }
+
+#[test]
+fn observables_with_unmeasured_values_survive_a_json_round_trip() {
+    use scenarios::{Observables, Profile, Provenance};
+    let mut o = Observables::new(Provenance {
+        scenario: "x".into(),
+        fidelity: "test".into(),
+        seed: 3,
+        code_version: "0".into(),
+        inputs: serde_json::json!({}),
+    });
+    o.scalar("angle_of_repose", f64::NAN, "deg");
+    o.scalar("runout_length", 0.1 + 0.2, "m");
+    o.profiles.insert(
+        "surface".into(),
+        Profile { x: vec![0.0, 0.005], y: vec![f64::NAN, 1.0 / 3.0], x_unit: "m".into(), y_unit: "m".into() },
+    );
+    let text = serde_json::to_string(&o).unwrap();
+    let back: Observables = serde_json::from_str(&text).unwrap();
+    assert!(back.get("angle_of_repose").unwrap().is_nan());
+    assert_eq!(back.get("runout_length").unwrap().to_bits(), (0.1f64 + 0.2).to_bits());
+    let p = &back.profiles["surface"];
+    assert!(p.y[0].is_nan() && p.y[1].to_bits() == (1.0f64 / 3.0).to_bits());
+    assert_eq!(serde_json::to_string(&back).unwrap(), text);
+}

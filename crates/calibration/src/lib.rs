@@ -1,0 +1,42 @@
+//! The paper's calibration pipeline, end to end, on our engine.
+//!
+//! [`calibrate`] runs the lateral-wall collapse through Plackett-Burman
+//! screening ([`screening`]), the path of steepest ascent ([`ascent`]), a
+//! Box-Behnken response surface with reduction, ANOVA and the solve for the
+//! measured angle ([`surface`]), and verification runs at the optimum. Every
+//! simulation is a [`RunSpec`] whose content hash keys an atomic,
+//! checksummed [`Cache`]; a [`Runner`] takes runs from the cache, runs the
+//! missing ones `jobs` at a time, or writes them as job files for a batch
+//! scheduler ([`run_job`] executes one).
+//!
+//! The key design decision: saturated responses are data, not failures. A
+//! block that stands reads 90° and is treated as censored (the true angle
+//! is at least 90°): the screening moves a saturated region to its
+//! low-angle end, the ascent extends and bisects the path until the target
+//! is bracketed by measurable angles, and the surface is fitted by the
+//! censored-normal likelihood when any run stands. The report says which
+//! of these happened and why.
+
+pub mod ascent;
+mod cache;
+mod config;
+mod error;
+mod parameter;
+mod pipeline;
+pub mod plots;
+mod record;
+mod report_md;
+mod run_spec;
+mod runner;
+pub mod screening;
+pub mod surface;
+
+pub use cache::{Cache, Lookup};
+pub use config::{AscentConfig, CalibrationConfig, FactorSpec, ScreeningConfig, SurfaceConfig, VerifyConfig};
+pub use error::CalibError;
+pub use parameter::Parameter;
+pub use pipeline::{calibrate, calibrate_with, fidelity_name, Optimum, Report, VerificationReport};
+pub use record::RunRecord;
+pub use report_md::{write_report, ReportFiles};
+pub use run_spec::{RunSpec, Scenario, SyntheticAngle, RESULTS_VERSION};
+pub use runner::{run_job, JobFile, Progress, RunStats, Runner, Silent};

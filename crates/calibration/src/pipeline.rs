@@ -1,0 +1,160 @@
+//! The whole calibration: screening, steepest ascent, response surface,
+//! solve, verification. Each stage's runs go through the [`Runner`]
+//! (cache, parallel jobs, job files), so an interrupted campaign resumes
+//! where it stopped and a rerun reads everything from the cache; the report
+//! holds no timing and no cache statistics, so it is the same, bitwise,
+//! however the runs were obtained.
+
+use std::collections::BTreeMap;
+
+use scenarios::{CollapseConfig, Fidelity, SoilModel};
+use serde::{Deserialize, Serialize};
+
+use crate::ascent::{run_ascent, AscentReport};
+use crate::config::{CalibrationConfig, FactorSpec};
+use crate::error::CalibError;
+use crate::record::{run_spec, RunRecord};
+use crate::run_spec::Scenario;
+use crate::runner::Runner;
+use crate::screening::{check_measured, run_screening, ScreeningReport};
+use crate::surface::{run_surface, SurfaceReport};
+
+/// The verification at the optimum.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VerificationReport {
+    /// The runs (one per seed).
+    pub runs: Vec<RunRecord>,
+    /// Mean simulated angle (degrees; standing runs count 90).
+    pub mean_deg: f64,
+    /// Sample standard deviation over seeds (degrees; NaN for one seed).
+    pub std_dev_deg: f64,
+    /// How many stood.
+    pub standing: usize,
+    /// |mean − target| / target (%).
+    pub deviation_from_target_percent: f64,
+    /// mean − the surface's prediction (degrees).
+    pub deviation_from_prediction_deg: f64,
+}
+
+/// The calibrated result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Optimum {
+    /// Every varied parameter's calibrated value, by factor name (SI).
+    pub settings: BTreeMap<String, f64>,
+    /// The surface's predicted angle there.
+    pub predicted_deg: f64,
+    /// The full calibrated model (what `verify-furrow --params` reads).
+    pub model: SoilModel,
+}
+
+/// The whole report (`report.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// The config used.
+    pub config: CalibrationConfig,
+    /// Fidelity preset.
+    pub fidelity: String,
+    /// The scenario (and its config) every run used.
+    pub scenario: Scenario,
+    /// Stage 1.
+    pub screening: ScreeningReport,
+    /// Stage 2.
+    pub ascent: AscentReport,
+    /// Factors held fixed from stage 3 on, at their screening centres.
+    pub fixed: Vec<(FactorSpec, f64)>,
+    /// Stages 3-4.
+    pub surface: SurfaceReport,
+    /// The optimum.
+    pub optimum: Optimum,
+    /// Stage 5.
+    pub verification: VerificationReport,
+}
+
+/// Name of a fidelity preset.
+pub fn fidelity_name(f: Fidelity) -> String {
+    format!("{f:?}").to_lowercase()
+}
+
+/// Runs the calibration on the lateral-wall collapse at a fidelity preset.
+pub fn calibrate(cfg: &CalibrationConfig, fidelity: Fidelity, runner: &Runner) -> Result<Report, CalibError> {
+    let scenario = Scenario::Collapse(CollapseConfig::preset(fidelity));
+    calibrate_with(cfg, scenario, &fidelity_name(fidelity), runner)
+}
+
+/// Runs the calibration on any scenario that measures `angle_of_repose`
+/// and `stands`.
+pub fn calibrate_with(
+    cfg: &CalibrationConfig,
+    scenario: Scenario,
+    fid: &str,
+    runner: &Runner,
+) -> Result<Report, CalibError> {
+    cfg.validate("config")?;
+    let fid = fid.to_string();
+    let screening = run_screening(cfg, &scenario, &fid, runner)?;
+    let ascent = run_ascent(cfg, &screening, &scenario, &fid, runner)?;
+    let region = &screening.rounds.last().expect("a round").factors;
+    let fixed: Vec<(FactorSpec, f64)> = region
+        .iter()
+        .filter(|f| !f.is_dummy() && !screening.selected.contains(&f.name))
+        .map(|f| (f.clone(), f.actual(0.0)))
+        .collect();
+    let surface = run_surface(cfg, &ascent.surface_factors, &fixed, &scenario, &fid, runner)?;
+    let best = surface.solutions.first().ok_or_else(|| CalibError::Stuck("no optimum".into()))?;
+    let mut model = cfg.base_model.clone();
+    for (f, v) in &fixed {
+        f.parameter.apply(&mut model, *v);
+    }
+    let mut settings: BTreeMap<String, f64> = fixed.iter().map(|(f, v)| (f.name.clone(), *v)).collect();
+    for f in &surface.factors {
+        let v = best.settings[&f.name];
+        f.parameter.apply(&mut model, v);
+        settings.insert(f.name.clone(), v);
+    }
+    let optimum = Optimum { settings, predicted_deg: best.predicted_deg, model };
+    let specs: Vec<_> = (0..cfg.verify.seeds)
+        .map(|s| {
+            run_spec(
+                format!("verification seed {}", cfg.seed + 1000 + s as u64),
+                &scenario,
+                &fid,
+                optimum.model.clone(),
+                cfg.seed + 1000 + s as u64,
+            )
+        })
+        .collect();
+    let obs = runner.run("verification", &specs)?;
+    let runs: Vec<RunRecord> = specs
+        .iter()
+        .zip(&obs)
+        .map(|(sp, o)| RunRecord::new(sp, best.coded.clone(), optimum.settings.clone(), o))
+        .collect();
+    check_measured(&runs)?;
+    let a: Vec<f64> = runs.iter().map(|r| r.angle_deg).collect();
+    let n = a.len() as f64;
+    let mean = a.iter().sum::<f64>() / n;
+    let sd = if a.len() > 1 {
+        (a.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    } else {
+        f64::NAN
+    };
+    let verification = VerificationReport {
+        standing: runs.iter().filter(|r| r.stands).count(),
+        runs,
+        mean_deg: mean,
+        std_dev_deg: sd,
+        deviation_from_target_percent: 100.0 * (mean - cfg.target_angle_deg).abs() / cfg.target_angle_deg,
+        deviation_from_prediction_deg: mean - optimum.predicted_deg,
+    };
+    Ok(Report {
+        config: cfg.clone(),
+        fidelity: fid,
+        scenario,
+        screening,
+        ascent,
+        fixed,
+        surface,
+        optimum,
+        verification,
+    })
+}

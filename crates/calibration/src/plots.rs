@@ -1,0 +1,208 @@
+//! SVG plots of a calibration report (plotters, SVG backend, no fonts or
+//! native libraries needed): the Pareto chart of the screening effects,
+//! the steepest-ascent path, response-surface contours around the optimum,
+//! predicted against simulated, and residuals.
+
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use crate::error::CalibError;
+use crate::pipeline::Report;
+use crate::surface::predict;
+
+fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> CalibError + '_ {
+    move |e| CalibError::Io { path: path.display().to_string(), reason: format!("plot: {e}") }
+}
+
+fn span(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).max(1e-9);
+    (lo - pad, hi + pad)
+}
+
+/// Pareto chart of the screening's |coded slope| per real factor.
+pub fn pareto(report: &Report, path: &Path) -> Result<(), CalibError> {
+    let mut s: Vec<(String, f64, bool)> = report
+        .screening
+        .slopes
+        .iter()
+        .map(|f| (f.name.clone(), 2.0 * f.slope.abs(), report.screening.selected.contains(&f.name)))
+        .collect();
+    s.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let root = SVGBackend::new(path, (720, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(err(path))?;
+    let ymax = s.iter().map(|v| v.1).fold(1e-9, f64::max) * 1.1;
+    let mut c = ChartBuilder::on(&root)
+        .caption(format!("Screening effects ({})", report.screening.method), ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(60)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0f64..s.len() as f64, 0f64..ymax)
+        .map_err(err(path))?;
+    let names: Vec<String> = s.iter().map(|v| v.0.clone()).collect();
+    c.configure_mesh()
+        .disable_x_mesh()
+        .x_labels(s.len() * 2 + 1)
+        .x_label_formatter(&|x| {
+            let i = x.floor() as usize;
+            if (x - i as f64 - 0.5).abs() < 0.26 {
+                names.get(i).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc("|effect| (degrees, high − low)")
+        .draw()
+        .map_err(err(path))?;
+    c.draw_series(s.iter().enumerate().map(|(i, (_, v, sel))| {
+        let colour = if *sel { RGBColor(200, 60, 40) } else { RGBColor(150, 150, 150) };
+        Rectangle::new([(i as f64 + 0.15, 0.0), (i as f64 + 0.85, *v)], colour.filled())
+    }))
+    .map_err(err(path))?;
+    root.present().map_err(err(path))
+}
+
+/// The steepest-ascent path: angle against path coordinate, target line.
+pub fn ascent(report: &Report, path: &Path) -> Result<(), CalibError> {
+    let pts: Vec<(f64, f64, bool)> =
+        report.ascent.points.iter().map(|p| (p.t, p.run.angle_deg, p.run.stands)).collect();
+    let (x0, x1) = span(pts.iter().map(|p| p.0));
+    let root = SVGBackend::new(path, (720, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(err(path))?;
+    let mut c = ChartBuilder::on(&root)
+        .caption("Steepest ascent (hollow: the block stands, 90°)", ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(x0..x1, 0f64..95f64)
+        .map_err(err(path))?;
+    c.configure_mesh()
+        .x_desc("path coordinate t (coded)")
+        .y_desc("angle of repose (deg)")
+        .draw()
+        .map_err(err(path))?;
+    let t = report.config.target_angle_deg;
+    c.draw_series(LineSeries::new(vec![(x0, t), (x1, t)], RGBColor(40, 140, 40))).map_err(err(path))?;
+    c.draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), BLUE)).map_err(err(path))?;
+    c.draw_series(pts.iter().map(|p| {
+        let style = if p.2 { BLUE.stroke_width(2) } else { BLUE.filled() };
+        Circle::new((p.0, p.1), 5, style)
+    }))
+    .map_err(err(path))?;
+    let b = &report.ascent.points[report.ascent.best];
+    c.draw_series(std::iter::once(Circle::new((b.t, b.run.angle_deg), 9, RED.stroke_width(2))))
+        .map_err(err(path))?;
+    root.present().map_err(err(path))
+}
+
+/// Predicted against simulated angle of the surface runs, and residuals.
+pub fn fit_quality(report: &Report, pred_path: &Path, resid_path: &Path) -> Result<(), CalibError> {
+    let s = &report.surface;
+    let pts: Vec<(f64, f64, bool)> =
+        s.runs.iter().zip(&s.fit.predicted).map(|(r, p)| (r.angle_deg, *p, r.stands)).collect();
+    let (lo, hi) = span(pts.iter().flat_map(|p| [p.0, p.1]));
+    let root = SVGBackend::new(pred_path, (520, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(err(pred_path))?;
+    let mut c = ChartBuilder::on(&root)
+        .caption("Predicted vs simulated (hollow: stood, censored)", ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(lo..hi, lo..hi)
+        .map_err(err(pred_path))?;
+    c.configure_mesh().x_desc("simulated (deg)").y_desc("predicted (deg)").draw().map_err(err(pred_path))?;
+    c.draw_series(LineSeries::new(vec![(lo, lo), (hi, hi)], BLACK.mix(0.4))).map_err(err(pred_path))?;
+    c.draw_series(pts.iter().map(|p| {
+        let style = if p.2 { BLUE.stroke_width(2) } else { BLUE.filled() };
+        Circle::new((p.0, p.1), 4, style)
+    }))
+    .map_err(err(pred_path))?;
+    root.present().map_err(err(pred_path))?;
+    let res: Vec<(f64, f64, bool)> =
+        pts.iter().enumerate().map(|(i, p)| ((i + 1) as f64, p.0 - p.1, p.2)).collect();
+    let (rlo, rhi) = span(res.iter().map(|p| p.1).chain([0.0]));
+    let root = SVGBackend::new(resid_path, (720, 380)).into_drawing_area();
+    root.fill(&WHITE).map_err(err(resid_path))?;
+    let mut c = ChartBuilder::on(&root)
+        .caption("Residuals (simulated − predicted) by run", ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(0f64..(res.len() + 1) as f64, rlo..rhi)
+        .map_err(err(resid_path))?;
+    c.configure_mesh().x_desc("run").y_desc("residual (deg)").draw().map_err(err(resid_path))?;
+    c.draw_series(LineSeries::new(vec![(0.0, 0.0), ((res.len() + 1) as f64, 0.0)], BLACK.mix(0.4)))
+        .map_err(err(resid_path))?;
+    c.draw_series(res.iter().map(|p| {
+        let style = if p.2 { RED.stroke_width(2) } else { RED.filled() };
+        Circle::new((p.0, p.1), 4, style)
+    }))
+    .map_err(err(resid_path))?;
+    root.present().map_err(err(resid_path))
+}
+
+/// Contour plots of the predicted angle over each pair of surface factors,
+/// the others at the optimum; the optimum marked. Returns the files.
+pub fn contours(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, CalibError> {
+    let s = &report.surface;
+    let k = s.factors.len();
+    let opt = s.solutions.first().map(|o| o.coded.clone()).unwrap_or_else(|| vec![0.0; k]);
+    let mut files = Vec::new();
+    let target = report.config.target_angle_deg;
+    for a in 0..k {
+        for b in a + 1..k {
+            let path = dir.join(format!("contour_{}{}.svg", rsm::factor_letter(a), rsm::factor_letter(b)));
+            let (fa, fb) = (&s.factors[a], &s.factors[b]);
+            let root = SVGBackend::new(&path, (560, 520)).into_drawing_area();
+            root.fill(&WHITE).map_err(err(&path))?;
+            let mut c = ChartBuilder::on(&root)
+                .caption(format!("Predicted angle; black: {target}°"), ("sans-serif", 15))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d(fa.low..fa.high, fb.low..fb.high)
+                .map_err(err(&path))?;
+            c.configure_mesh().x_desc(fa.name.clone()).y_desc(fb.name.clone()).draw().map_err(err(&path))?;
+            let n = 40;
+            let cell = |i: usize, j: usize| {
+                let mut x = opt.clone();
+                x[a] = -1.0 + 2.0 * (i as f64 + 0.5) / n as f64;
+                x[b] = -1.0 + 2.0 * (j as f64 + 0.5) / n as f64;
+                predict(&s.fit, k, &x)
+            };
+            let to_a = |u: f64| fa.actual(u);
+            let to_b = |u: f64| fb.actual(u);
+            let mut rects = Vec::new();
+            for i in 0..n {
+                for j in 0..n {
+                    let v = cell(i, j);
+                    let u = ((v - 0.0) / 90.0).clamp(0.0, 1.0);
+                    let colour = HSLColor(0.66 * (1.0 - u), 0.7, 0.55);
+                    let (u0, u1) = (-1.0 + 2.0 * i as f64 / n as f64, -1.0 + 2.0 * (i + 1) as f64 / n as f64);
+                    let (v0, v1) = (-1.0 + 2.0 * j as f64 / n as f64, -1.0 + 2.0 * (j + 1) as f64 / n as f64);
+                    let near = (v - target).abs() < 0.75;
+                    let fill = if near { BLACK.filled() } else { colour.filled() };
+                    rects.push(Rectangle::new([(to_a(u0), to_b(v0)), (to_a(u1), to_b(v1))], fill));
+                }
+            }
+            c.draw_series(rects).map_err(err(&path))?;
+            c.draw_series(std::iter::once(Circle::new(
+                (to_a(opt[a]), to_b(opt[b])),
+                6,
+                WHITE.stroke_width(3),
+            )))
+            .map_err(err(&path))?;
+            root.present().map_err(err(&path))?;
+            drop(c);
+            drop(root);
+            files.push(path);
+        }
+    }
+    Ok(files)
+}

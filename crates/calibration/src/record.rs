@@ -1,0 +1,78 @@
+//! One run as the report keeps it, and the helpers that turn factor
+//! settings into run specs.
+
+use std::collections::BTreeMap;
+
+use scenarios::{Observables, SoilModel};
+use serde::{Deserialize, Serialize};
+
+use crate::config::FactorSpec;
+use crate::run_spec::{RunSpec, Scenario};
+
+/// A finished run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// Label ("screening r1 #3").
+    pub label: String,
+    /// Coded levels in the design that asked for it (empty when none).
+    pub coded: Vec<f64>,
+    /// Actual values of the varied parameters, by factor name (SI).
+    pub settings: BTreeMap<String, f64>,
+    /// Seed.
+    pub seed: u64,
+    /// Cache key.
+    pub key: String,
+    /// The angle of repose (degrees; 90 when it stands).
+    pub angle_deg: f64,
+    /// Whether the block stood (a censored response).
+    pub stands: bool,
+    /// Every scalar observable of the run.
+    pub scalars: BTreeMap<String, f64>,
+}
+
+impl RunRecord {
+    /// Builds the record of a finished run.
+    pub fn new(spec: &RunSpec, coded: Vec<f64>, settings: BTreeMap<String, f64>, obs: &Observables) -> Self {
+        let angle = obs.get("angle_of_repose").unwrap_or(f64::NAN);
+        let stands = obs.get("stands").unwrap_or(0.0) > 0.5;
+        Self {
+            label: spec.label.clone(),
+            coded,
+            settings,
+            seed: spec.seed,
+            key: spec.key(),
+            angle_deg: if stands { 90.0 } else { angle },
+            stands,
+            scalars: obs.scalars.iter().map(|(k, v)| (k.clone(), v.value)).collect(),
+        }
+    }
+}
+
+/// The model with `values[i]` applied to `factors[i]` (values clamped into
+/// each parameter's physical domain).
+pub fn model_at(base: &SoilModel, factors: &[FactorSpec], values: &[f64]) -> SoilModel {
+    let mut m = base.clone();
+    for (f, v) in factors.iter().zip(values) {
+        let (lo, hi) = f.parameter.domain();
+        f.parameter.apply(&mut m, v.clamp(lo, hi));
+    }
+    m
+}
+
+/// The settings map of real factors.
+pub fn settings_of(factors: &[FactorSpec], values: &[f64]) -> BTreeMap<String, f64> {
+    factors
+        .iter()
+        .zip(values)
+        .filter(|(f, _)| !f.is_dummy())
+        .map(|(f, v)| {
+            let (lo, hi) = f.parameter.domain();
+            (f.name.clone(), v.clamp(lo, hi))
+        })
+        .collect()
+}
+
+/// A run spec.
+pub fn run_spec(label: String, scenario: &Scenario, fidelity: &str, model: SoilModel, seed: u64) -> RunSpec {
+    RunSpec { label, scenario: scenario.clone(), fidelity: fidelity.into(), model, seed }
+}

@@ -1,0 +1,227 @@
+//! Writes a report to a directory: `report.json` (everything), `report.md`
+//! (for a person) and the SVG plots.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::error::CalibError;
+use crate::pipeline::Report;
+use crate::plots;
+
+/// The files written.
+#[derive(Debug, Clone)]
+pub struct ReportFiles {
+    /// `report.json`.
+    pub json: PathBuf,
+    /// `report.md`.
+    pub markdown: PathBuf,
+    /// The plots.
+    pub plots: Vec<PathBuf>,
+}
+
+fn write(path: &Path, text: &str) -> Result<(), CalibError> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text)
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .map_err(|e| CalibError::Io { path: path.display().to_string(), reason: e.to_string() })
+}
+
+/// Writes `report.json`, `report.md` and the plots into `dir`.
+pub fn write_report(report: &Report, dir: &Path) -> Result<ReportFiles, CalibError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CalibError::Io { path: dir.display().to_string(), reason: e.to_string() })?;
+    let json = dir.join("report.json");
+    write(&json, &serde_json::to_string_pretty(report).expect("report serializes"))?;
+    let mut files = vec![dir.join("pareto.svg"), dir.join("ascent.svg")];
+    plots::pareto(report, &files[0])?;
+    plots::ascent(report, &files[1])?;
+    let (p, r) = (dir.join("predicted_vs_simulated.svg"), dir.join("residuals.svg"));
+    plots::fit_quality(report, &p, &r)?;
+    files.push(p);
+    files.push(r);
+    files.extend(plots::contours(report, dir)?);
+    let markdown = dir.join("report.md");
+    write(&markdown, &markdown_text(report))?;
+    Ok(ReportFiles { json, markdown, plots: files })
+}
+
+fn fmt(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e4).contains(&v.abs()) {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+/// The human-readable report.
+pub fn markdown_text(r: &Report) -> String {
+    let mut s = String::new();
+    let t = r.config.target_angle_deg;
+    let v = &r.verification;
+    let _ = writeln!(s, "# Calibration report\n");
+    let _ = writeln!(
+        s,
+        "Target angle of repose {t}°, collapse at `{}` fidelity. **Result:** verification angle {:.2}° ± {:.2}° \
+         over {} seeds ({} standing), {:.2} % from the target; the surface predicted {:.2}°.\n",
+        r.fidelity,
+        v.mean_deg,
+        v.std_dev_deg,
+        v.runs.len(),
+        v.standing,
+        v.deviation_from_target_percent,
+        r.optimum.predicted_deg
+    );
+    let _ = writeln!(s, "## Calibrated parameters\n\n| parameter | value |\n|---|---|");
+    for (k, val) in &r.optimum.settings {
+        let _ = writeln!(s, "| {k} | {} |", fmt(*val));
+    }
+    let _ = writeln!(s, "\n## 1. Plackett-Burman screening\n");
+    for (i, round) in r.screening.rounds.iter().enumerate() {
+        let _ = writeln!(s, "Round {}: {}\n", i + 1, round.action);
+        let _ = writeln!(
+            s,
+            "| run | {} | angle (°) |",
+            round
+                .factors
+                .iter()
+                .filter(|f| !f.is_dummy())
+                .map(|f| f.name.as_str())
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        let _ =
+            writeln!(s, "|---|{}---|", "---|".repeat(round.factors.iter().filter(|f| !f.is_dummy()).count()));
+        for run in &round.runs {
+            let vals: Vec<String> =
+                round.factors.iter().filter(|f| !f.is_dummy()).map(|f| fmt(run.settings[&f.name])).collect();
+            let a = if run.stands { "90 (stands)".to_string() } else { format!("{:.2}", run.angle_deg) };
+            let _ = writeln!(s, "| {} | {} | {a} |", run.label, vals.join(" | "));
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "Analysis: {}.\n\n| factor | coded slope (°) | SE | p | contribution (raw, %) |\n|---|---|---|---|---|", r.screening.method);
+    for f in &r.screening.slopes {
+        let _ = writeln!(
+            s,
+            "| {} | {:.3} | {:.3} | {:.4} | {:.2} |",
+            f.name, f.slope, f.std_error, f.p_value, f.contribution_percent
+        );
+    }
+    let _ = writeln!(s, "\nSelected: {}.", r.screening.selected.join(", "));
+    for n in &r.screening.notes {
+        let _ = writeln!(s, "\n- {n}");
+    }
+    let _ = writeln!(s, "\n![Pareto](pareto.svg)\n\n## 2. Steepest ascent\n");
+    let _ = writeln!(
+        s,
+        "| t | {} | angle (°) | relative error (%) |\n|---|{}---|---|",
+        r.ascent.surface_factors.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(" | "),
+        "---|".repeat(r.ascent.surface_factors.len())
+    );
+    for (i, p) in r.ascent.points.iter().enumerate() {
+        let vals: Vec<String> =
+            r.ascent.surface_factors.iter().map(|f| fmt(p.run.settings[&f.name])).collect();
+        let mark = if i == r.ascent.best { " **best**" } else { "" };
+        let a = if p.run.stands { "90 (stands)".to_string() } else { format!("{:.2}", p.run.angle_deg) };
+        let _ = writeln!(
+            s,
+            "| {:+.3}{mark} | {} | {a} | {:.2} |",
+            p.t,
+            vals.join(" | "),
+            p.relative_error_percent
+        );
+    }
+    for n in &r.ascent.notes {
+        let _ = writeln!(s, "\n- {n}");
+    }
+    let _ = writeln!(s, "\n![Ascent](ascent.svg)\n\n## 3. Response surface ({})\n", r.surface.design);
+    let _ = writeln!(s, "| factor | coded −1 | coded +1 |\n|---|---|---|");
+    for (i, f) in r.surface.factors.iter().enumerate() {
+        let _ = writeln!(s, "| {} = {} | {} | {} |", rsm::factor_letter(i), f.name, fmt(f.low), fmt(f.high));
+    }
+    for (f, val) in &r.fixed {
+        let _ = writeln!(s, "\nHeld at the screening centre: {} = {}.", f.name, fmt(*val));
+    }
+    let _ = writeln!(
+        s,
+        "\n{} of {} runs stood. Fit: {}; model `{}`; removed: {}.\n",
+        r.surface.censored,
+        r.surface.runs.len(),
+        r.surface.fit.method,
+        r.surface.fit.formula,
+        if r.surface.fit.removed.is_empty() {
+            "none".to_string()
+        } else {
+            r.surface
+                .fit
+                .removed
+                .iter()
+                .map(|(n, p)| format!("{n} (p {p:.3})"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    );
+    let _ = writeln!(s, "| term | coded coefficient | SE | p |\n|---|---|---|---|");
+    for e in &r.surface.fit.terms {
+        let _ = writeln!(s, "| {} | {:.4} | {:.4} | {:.4} |", e.term, e.coefficient, e.std_error, e.p_value);
+    }
+    if let Some(a) = &r.surface.fit.anova {
+        let _ = writeln!(s, "\nANOVA:\n\n| source | SS | df | MS | F | p |\n|---|---|---|---|---|---|");
+        for row in &a.rows {
+            let _ = writeln!(
+                s,
+                "| {} | {:.3} | {} | {:.3} | {:.3} | {:.4} |",
+                row.source, row.sum_of_squares, row.df, row.mean_square, row.f_value, row.p_value
+            );
+        }
+    }
+    if let Some(st) = &r.surface.fit.statistics {
+        let _ = writeln!(
+            s,
+            "\nR² {:.4}, adjusted {:.4}, predicted {:.4}, CV {:.2} %, Adeq Precision {:.2}.",
+            st.r_squared, st.adj_r_squared, st.pred_r_squared, st.cv_percent, st.adeq_precision
+        );
+    }
+    if let Some(tests) = &r.surface.fit.lr_tests {
+        let _ = writeln!(
+            s,
+            "\nLikelihood-ratio tests (censored fit, σ = {:.3}°):\n\n| term | χ² | p |\n|---|---|---|",
+            r.surface.fit.sigma.unwrap_or(f64::NAN)
+        );
+        for t in tests {
+            let _ = writeln!(s, "| {} | {:.3} | {:.4} |", t.term, t.statistic, t.p_value);
+        }
+        let _ = writeln!(s, "\nA least-squares fit through the 90° values would be biased towards 90°; its ANOVA is in `report.json` (`biased_least_squares_anova`) for comparison only.");
+    }
+    for n in &r.surface.notes {
+        let _ = writeln!(s, "\n- {n}");
+    }
+    let _ = writeln!(s, "\n![Predicted vs simulated](predicted_vs_simulated.svg)\n![Residuals](residuals.svg)\n\n## 4. Solve for {t}°\n");
+    let _ = writeln!(s, "| # | coded | predicted (°) | distance from centre |\n|---|---|---|---|");
+    for (i, c) in r.surface.solutions.iter().enumerate() {
+        let coded: Vec<String> = c.coded.iter().map(|v| format!("{v:+.3}")).collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.3} |",
+            i + 1,
+            coded.join(", "),
+            c.predicted_deg,
+            c.distance_from_center
+        );
+    }
+    let _ = writeln!(s, "\nThe first (nearest the centre) is the optimum.\n\n## 5. Verification\n\n| seed | angle (°) |\n|---|---|");
+    for run in &v.runs {
+        let _ = writeln!(
+            s,
+            "| {} | {} |",
+            run.seed,
+            if run.stands { "90 (stands)".into() } else { format!("{:.2}", run.angle_deg) }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nMean {:.2}° ± {:.2}°; {:.2} % from {t}°; {:+.2}° from the surface's prediction.",
+        v.mean_deg, v.std_dev_deg, v.deviation_from_target_percent, v.deviation_from_prediction_deg
+    );
+    s
+}

@@ -1,0 +1,113 @@
+//! One simulation as data: scenario, config, model, seed. Its content hash
+//! is the cache key; serialized, it is a job file.
+
+use scenarios::{run_collapse, CollapseConfig, Observables, Provenance, SoilModel};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::error::CalibError;
+use crate::parameter::Parameter;
+
+/// Bumped whenever a change to the engine or scenarios changes results, so
+/// that old cache entries are not reused.
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r2");
+
+/// The scenario of a run, with its full config.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "scenario", content = "config", rename_all = "snake_case")]
+pub enum Scenario {
+    /// The lateral-wall collapse.
+    Collapse(CollapseConfig),
+    /// A closed-form angle of repose (see [`SyntheticAngle`]): tests the
+    /// pipeline's statistics and bookkeeping in milliseconds.
+    Synthetic(SyntheticAngle),
+}
+
+/// A closed-form "collapse": `angle* = intercept + Σ slope·value +
+/// curvature·γ² + N(0, noise_sd²)` with the noise drawn from the seed; the
+/// block stands (90°) when `angle* ≥ 90`. Values in the parameters' SI
+/// units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SyntheticAngle {
+    /// Intercept (degrees).
+    pub intercept: f64,
+    /// Linear slopes (degrees per unit) by parameter.
+    pub slopes: Vec<(Parameter, f64)>,
+    /// Coefficient of the squared surface energy (degrees per (J/m²)²).
+    pub curvature: f64,
+    /// Standard deviation of the seed-to-seed scatter (degrees).
+    pub noise_sd: f64,
+}
+
+impl SyntheticAngle {
+    fn run(&self, m: &SoilModel, seed: u64) -> Observables {
+        let mut rng = seeded_rng::Rng::new(seed);
+        // Box-Muller from two uniforms.
+        let (u1, u2) = (rng.uniform().max(1e-300), rng.uniform());
+        let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+        let g = m.soil_soil.surface_energy;
+        let latent = self.intercept
+            + self.slopes.iter().map(|(p, s)| s * p.get(m)).sum::<f64>()
+            + self.curvature * g * g
+            + self.noise_sd * z;
+        let stands = latent >= 90.0;
+        let mut obs = Observables::new(Provenance {
+            scenario: "synthetic angle".into(),
+            fidelity: "synthetic".into(),
+            seed,
+            code_version: env!("CARGO_PKG_VERSION").into(),
+            inputs: serde_json::json!({ "model": m, "config": self }),
+        });
+        obs.scalar("angle_of_repose", if stands { 90.0 } else { latent.max(0.0) }, "deg");
+        obs.scalar("stands", if stands { 1.0 } else { 0.0 }, "");
+        obs
+    }
+}
+
+/// A simulation to run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// A label for reports ("screening 3").
+    pub label: String,
+    /// The scenario and its config.
+    pub scenario: Scenario,
+    /// The fidelity preset name, for the record.
+    pub fidelity: String,
+    /// The soil model.
+    pub model: SoilModel,
+    /// The particle factory seed.
+    pub seed: u64,
+}
+
+impl RunSpec {
+    /// Content hash of everything that determines the result (the label
+    /// excluded), with [`RESULTS_VERSION`], as 64 hex digits.
+    pub fn key(&self) -> String {
+        let body = serde_json::json!({
+            "version": RESULTS_VERSION,
+            "scenario": self.scenario,
+            "fidelity": self.fidelity,
+            "model": self.model,
+            "seed": self.seed,
+        });
+        hex(&Sha256::digest(body.to_string().as_bytes()))
+    }
+
+    /// Runs it.
+    pub fn execute(&self) -> Result<Observables, CalibError> {
+        let wrap = |source| CalibError::Run { label: self.label.clone(), source };
+        let mut obs = match &self.scenario {
+            Scenario::Collapse(c) => run_collapse(&self.model, c, self.seed).map_err(wrap)?,
+            Scenario::Synthetic(a) => a.run(&self.model, self.seed),
+        };
+        obs.provenance.fidelity = self.fidelity.clone();
+        Ok(obs)
+    }
+}
+
+/// Lower-case hex of bytes.
+pub fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
