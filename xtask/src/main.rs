@@ -6,6 +6,8 @@ mod calibrate;
 mod collapse;
 mod fidelity;
 mod paper_check;
+mod shear;
+mod verify_furrow;
 
 use clap::{Parser, Subcommand};
 
@@ -22,6 +24,9 @@ enum Command {
     /// Calibrate the soil model to the measured angle of repose: screening,
     /// steepest ascent, Box-Behnken, solve, verification.
     Calibrate(calibrate::Calibrate),
+    /// Run the soil-bin furrow with calibrated parameters and compare it
+    /// with a furrow measurement file.
+    VerifyFurrow(verify_furrow::VerifyFurrow),
     /// Execute one job file written by `--emit-jobs` into its cache.
     RunJob(calibrate::RunJob),
     /// The bed benchmark of shared/bench/bed.md; prints one JSON object.
@@ -30,14 +35,18 @@ enum Command {
     PaperCheck(paper_check::PaperCheck),
     /// Run the lateral-wall collapse once; prints its scalar observables.
     Collapse(collapse::Collapse),
+    /// Run the direct shear test once; prints friction angle and cohesion.
+    Shear(shear::Shear),
 }
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::Calibrate(args) => calibrate::run(args),
         Command::RunJob(args) => calibrate::run_one(args),
+        Command::VerifyFurrow(args) => verify_furrow::run(args),
         Command::BenchBed(args) => bench_bed::run(args),
         Command::PaperCheck(args) => paper_check::run(args),
         Command::Collapse(args) => collapse::run(args),
+        Command::Shear(args) => shear::run(args),
     }
 }

@@ -3,7 +3,8 @@
 //! The selected factors move together along the screening gradient, in
 //! coded units of the last screening region: at path coordinate t the
 //! coded level of factor j is `t·b_j / max|b|`, t from −1 to +1 in
-//! `steps` points (unselected factors stay at their centres). Each point's
+//! `steps` points (unselected factors held as `FactorSpec::held_value`
+//! says). Each point's
 //! relative error to the target is `|angle − target| / target` (a standing
 //! block counts as 90°, as in the paper). When no two neighbouring points
 //! bracket the target, the path is extended beyond the region (within the
@@ -20,7 +21,7 @@ use crate::error::CalibError;
 use crate::record::{model_at, run_spec, settings_of, RunRecord};
 use crate::run_spec::Scenario;
 use crate::runner::Runner;
-use crate::screening::{check_measured, ScreeningReport};
+use crate::screening::{measured, ScreeningReport};
 
 /// One point of the path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -83,7 +84,7 @@ pub fn run_ascent(
             .enumerate()
             .map(|(j, f)| match sel.iter().position(|&s| s == j) {
                 Some(p) => f.actual(t * direction[p]),
-                None => f.actual(0.0),
+                None => f.held_value(),
             })
             .collect()
     };
@@ -98,6 +99,7 @@ pub fn run_ascent(
     let mut notes = Vec::new();
     let mut points: Vec<AscentPoint> = Vec::new();
     let mut counter = 0usize;
+    let mut dropped = Vec::new();
     let mut eval = |ts: &[f64], points: &mut Vec<AscentPoint>, stage: &str| -> Result<(), CalibError> {
         let specs: Vec<_> = ts
             .iter()
@@ -115,7 +117,9 @@ pub fn run_ascent(
         let obs = runner.run(stage, &specs)?;
         for ((sp, o), &t) in specs.iter().zip(&obs).zip(ts) {
             let run = RunRecord::new(sp, vec![t], settings_of(region, &values_at(t)), o);
-            check_measured(std::slice::from_ref(&run))?;
+            if measured(std::slice::from_ref(&run), &mut dropped).is_empty() {
+                continue;
+            }
             let err = 100.0 * (run.angle_deg - target).abs() / target;
             points.push(AscentPoint { t, run, relative_error_percent: err });
         }
@@ -126,6 +130,9 @@ pub fn run_ascent(
     let ts: Vec<f64> = (0..n).map(|i| -1.0 + 2.0 * i as f64 / (n - 1) as f64).collect();
     let dt = 2.0 / (n - 1) as f64;
     eval(&ts, &mut points, "steepest ascent")?;
+    if points.len() < 2 {
+        return Err(CalibError::Stuck("fewer than two points of the path gave a measurable angle".into()));
+    }
     let bracket = |points: &[AscentPoint]| {
         (0..points.len() - 1)
             .find(|&i| (points[i].run.angle_deg - target) * (points[i + 1].run.angle_deg - target) <= 0.0)
@@ -167,30 +174,23 @@ pub fn run_ascent(
     let tb = points[best].t;
     let lo_t = if best > 0 { points[best - 1].t } else { tb - (points[1].t - tb) };
     let hi_t = if best + 1 < points.len() { points[best + 1].t } else { tb + (tb - points[best - 1].t) };
-    // Each factor's range: its values at the neighbours, at least 10 % of
-    // its screening half-range wide on each side, inside the domain.
+    // Each factor's range: its values at the neighbours (on its coding
+    // scale), at least 10 % of its screening half-range wide on each side,
+    // inside the domain.
     let surface_factors: Vec<FactorSpec> = sel
         .iter()
         .enumerate()
         .map(|(p, &j)| {
             let f = &region[j];
-            let (dlo, dhi) = f.parameter.domain();
-            let c = f.actual(tb * direction[p]).clamp(dlo, dhi);
-            let (u, v) = (f.actual(lo_t * direction[p]), f.actual(hi_t * direction[p]));
-            let min_half = 0.1 * 0.5 * (f.high - f.low);
-            let half = (0.5 * (u - v).abs()).max(min_half);
-            let (mut lo, mut hi) = (c - half, c + half);
-            if lo < dlo {
-                hi += dlo - lo;
-                lo = dlo;
-            }
-            if hi > dhi {
-                lo = (lo - (hi - dhi)).max(dlo);
-                hi = dhi;
-            }
-            FactorSpec { low: lo, high: hi, ..f.clone() }
+            let (slo, shi) = f.scale_range();
+            let c = f.to_scale(f.actual(tb * direction[p]));
+            let (u, v) =
+                (f.to_scale(f.actual(lo_t * direction[p])), f.to_scale(f.actual(hi_t * direction[p])));
+            let half = (0.5 * (u - v).abs()).max(0.1 * 0.5 * (shi - slo));
+            f.with_scale_range(c - half, c + half)
         })
         .collect();
+    notes.extend(dropped);
     if points[best].run.stands {
         notes
             .push("the best point of the path stands: the target lies in a region of standing blocks".into());

@@ -22,6 +22,12 @@ pub struct FactorSpec {
     pub low: f64,
     /// Value at the high level (SI units).
     pub high: f64,
+    /// Code the factor on a logarithmic scale: coded 0 is the geometric
+    /// mean of low and high, and moves (the steepest-ascent path, a moved
+    /// region) are multiplicative. Default: false; true for the shear
+    /// modulus in the default config, whose levels span a factor of 50.
+    #[serde(default)]
+    pub log_scale: bool,
 }
 
 impl FactorSpec {
@@ -30,9 +36,61 @@ impl FactorSpec {
         self.parameter == Parameter::Dummy
     }
 
+    /// The value an unselected factor is held at after screening: its
+    /// centre, except the shear modulus, held at its low level (the time
+    /// step scales as 1/√G, so the low level is the cheapest to simulate,
+    /// and the screening found the modulus insignificant).
+    pub fn held_value(&self) -> f64 {
+        if self.parameter == Parameter::ShearModulus {
+            self.low
+        } else {
+            self.actual(0.0)
+        }
+    }
+
+    /// The value on the coding scale (ln v for a log-scale factor).
+    pub fn to_scale(&self, v: f64) -> f64 {
+        if self.log_scale {
+            v.ln()
+        } else {
+            v
+        }
+    }
+
+    /// The inverse of [`FactorSpec::to_scale`].
+    pub fn from_scale(&self, u: f64) -> f64 {
+        if self.log_scale {
+            u.exp()
+        } else {
+            u
+        }
+    }
+
+    /// Low and high on the coding scale.
+    pub fn scale_range(&self) -> (f64, f64) {
+        (self.to_scale(self.low), self.to_scale(self.high))
+    }
+
+    /// A copy with the range `[lo, hi]` given on the coding scale, kept
+    /// inside the parameter's domain (shifted, then cut, at its bounds).
+    pub fn with_scale_range(&self, mut lo: f64, mut hi: f64) -> Self {
+        let (dlo, dhi) = self.parameter.domain();
+        let (slo, shi) = (self.to_scale(dlo.max(f64::MIN_POSITIVE)), self.to_scale(dhi));
+        if lo < slo {
+            hi += slo - lo;
+            lo = slo;
+        }
+        if hi > shi {
+            lo = (lo - (hi - shi)).max(slo);
+            hi = shi;
+        }
+        Self { low: self.from_scale(lo), high: self.from_scale(hi), ..self.clone() }
+    }
+
     /// Actual value at a coded level.
     pub fn actual(&self, coded: f64) -> f64 {
-        0.5 * (self.low + self.high) + 0.5 * (self.high - self.low) * coded
+        let (lo, hi) = self.scale_range();
+        self.from_scale(0.5 * (lo + hi) + 0.5 * (hi - lo) * coded)
     }
 }
 
@@ -51,7 +109,8 @@ pub struct ScreeningConfig {
     /// At least this many go on, the largest effects filling up. Default: 2.
     pub min_factors: usize,
     /// Above this fraction of standing (90°) runs the region is saturated
-    /// and is moved (see the crate docs). Default: 0.25.
+    /// and is moved (see the crate docs). Default: 0.34 (4 of 13 may
+    /// stand: the censored fit of 7 terms still has 9 open runs).
     pub max_censored_fraction: f64,
     /// How many times the region may be moved. Default: 3.
     pub max_contractions: usize,
@@ -65,7 +124,7 @@ impl Default for ScreeningConfig {
             alpha: 0.05,
             max_factors: 4,
             min_factors: 2,
-            max_censored_fraction: 0.25,
+            max_censored_fraction: 0.34,
             max_contractions: 3,
         }
     }
@@ -152,7 +211,13 @@ pub struct CalibrationConfig {
 
 impl Default for CalibrationConfig {
     fn default() -> Self {
-        let f = |name: &str, parameter, low, high| FactorSpec { name: name.into(), parameter, low, high };
+        let f = |name: &str, parameter, low, high| FactorSpec {
+            name: name.into(),
+            parameter,
+            low,
+            high,
+            log_scale: parameter == Parameter::ShearModulus,
+        };
         let mut factors = vec![
             f("A shear modulus", Parameter::ShearModulus, 1.0e6, 50.0e6),
             f("B restitution", Parameter::Restitution, 0.05, 0.4),

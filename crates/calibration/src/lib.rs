@@ -7,7 +7,9 @@
 //! simulation is a [`RunSpec`] whose content hash keys an atomic,
 //! checksummed [`Cache`]; a [`Runner`] takes runs from the cache, runs the
 //! missing ones `jobs` at a time, or writes them as job files for a batch
-//! scheduler ([`run_job`] executes one).
+//! scheduler ([`run_job`] executes one). [`verify_furrow`] runs the
+//! soil-bin furrow with the calibrated model and compares it with a
+//! furrow measurement file (the paper's Eq. 8).
 //!
 //! The key design decision: saturated responses are data, not failures. A
 //! block that stands reads 90° and is treated as censored (the true angle
@@ -30,6 +32,7 @@ mod run_spec;
 mod runner;
 pub mod screening;
 pub mod surface;
+mod verify_furrow;
 
 pub use cache::{Cache, Lookup};
 pub use config::{AscentConfig, CalibrationConfig, FactorSpec, ScreeningConfig, SurfaceConfig, VerifyConfig};
@@ -37,6 +40,9 @@ pub use error::CalibError;
 pub use parameter::Parameter;
 pub use pipeline::{calibrate, calibrate_with, fidelity_name, Optimum, Report, VerificationReport};
 pub use record::RunRecord;
-pub use report_md::{write_report, ReportFiles};
+pub use report_md::{write_furrow_report, write_report, ReportFiles};
 pub use run_spec::{RunSpec, Scenario, SyntheticAngle, RESULTS_VERSION};
 pub use runner::{run_job, JobFile, Progress, RunStats, Runner, Silent};
+pub use verify_furrow::{
+    load_params, verify_furrow, FurrowMeasurement, FurrowReport, MeasuredStation, StationComparison,
+};

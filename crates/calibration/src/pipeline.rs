@@ -16,7 +16,7 @@ use crate::error::CalibError;
 use crate::record::{run_spec, RunRecord};
 use crate::run_spec::Scenario;
 use crate::runner::Runner;
-use crate::screening::{check_measured, run_screening, ScreeningReport};
+use crate::screening::{measured, run_screening, ScreeningReport};
 use crate::surface::{run_surface, SurfaceReport};
 
 /// The verification at the optimum.
@@ -60,7 +60,8 @@ pub struct Report {
     pub screening: ScreeningReport,
     /// Stage 2.
     pub ascent: AscentReport,
-    /// Factors held fixed from stage 3 on, at their screening centres.
+    /// Factors held fixed from stage 3 on: at their screening centres, the
+    /// shear modulus at its low level (the cheapest; it was not significant).
     pub fixed: Vec<(FactorSpec, f64)>,
     /// Stages 3-4.
     pub surface: SurfaceReport,
@@ -94,10 +95,13 @@ pub fn calibrate_with(
     let screening = run_screening(cfg, &scenario, &fid, runner)?;
     let ascent = run_ascent(cfg, &screening, &scenario, &fid, runner)?;
     let region = &screening.rounds.last().expect("a round").factors;
+    // Unselected factors stay at their screening centres, except the shear
+    // modulus: the time step scales as 1/√G, so an insignificant modulus is
+    // held at its low level, the cheapest to simulate.
     let fixed: Vec<(FactorSpec, f64)> = region
         .iter()
         .filter(|f| !f.is_dummy() && !screening.selected.contains(&f.name))
-        .map(|f| (f.clone(), f.actual(0.0)))
+        .map(|f| (f.clone(), f.held_value()))
         .collect();
     let surface = run_surface(cfg, &ascent.surface_factors, &fixed, &scenario, &fid, runner)?;
     let best = surface.solutions.first().ok_or_else(|| CalibError::Stuck("no optimum".into()))?;
@@ -129,8 +133,12 @@ pub fn calibrate_with(
         .zip(&obs)
         .map(|(sp, o)| RunRecord::new(sp, best.coded.clone(), optimum.settings.clone(), o))
         .collect();
-    check_measured(&runs)?;
-    let a: Vec<f64> = runs.iter().map(|r| r.angle_deg).collect();
+    let mut unmeasured = Vec::new();
+    let ok = measured(&runs, &mut unmeasured);
+    if ok.is_empty() {
+        return Err(CalibError::Stuck("no verification run gave a measurable angle".into()));
+    }
+    let a: Vec<f64> = ok.iter().map(|&i| runs[i].angle_deg).collect();
     let n = a.len() as f64;
     let mean = a.iter().sum::<f64>() / n;
     let sd = if a.len() > 1 {

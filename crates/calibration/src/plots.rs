@@ -206,3 +206,65 @@ pub fn contours(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, CalibError>
     }
     Ok(files)
 }
+
+/// The simulated cross-section at each station (first seed) against the
+/// measured width and depth: the measured furrow drawn as a V of the
+/// measured width at the simulated undisturbed level and the measured
+/// depth below it. Returns the files.
+pub fn furrow_sections(
+    report: &crate::verify_furrow::FurrowReport,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, CalibError> {
+    let mut files = Vec::new();
+    let Some(run) = report.runs.first() else { return Ok(files) };
+    for (i, st) in report.stations.iter().enumerate() {
+        let Some(prof) = run.profiles.get(&format!("section_{}", i + 1)) else { continue };
+        let path = dir.join(format!("furrow_section_{}.svg", i + 1));
+        let pts: Vec<(f64, f64)> = prof
+            .x
+            .iter()
+            .zip(&prof.y)
+            .filter(|(_, h)| h.is_finite())
+            .map(|(y, h)| (1e3 * y, 1e3 * h))
+            .collect();
+        let sec = scenarios::measure_section(&prof.x, &prof.y, report.config.edge_fraction);
+        let (h0, centre) = sec.map_or((f64::NAN, 0.5 * report.config.bin_width), |s| (s.surface, s.centre));
+        let (x0, x1) = span(pts.iter().map(|p| p.0));
+        let (y0, y1) = span(pts.iter().map(|p| p.1).chain([1e3 * h0 - st.measured.depth_mm]));
+        let root = SVGBackend::new(&path, (720, 420)).into_drawing_area();
+        root.fill(&WHITE).map_err(err(&path))?;
+        let mut c = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "Station {} (x = {:.3} m): simulated (blue) vs measured W {:.0} mm, D {:.0} mm (red)",
+                    i + 1,
+                    st.simulated_x_m,
+                    st.measured.width_mm,
+                    st.measured.depth_mm
+                ),
+                ("sans-serif", 14),
+            )
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err(&path))?;
+        c.configure_mesh()
+            .x_desc("across the bin (mm)")
+            .y_desc("surface height (mm)")
+            .draw()
+            .map_err(err(&path))?;
+        c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2))).map_err(err(&path))?;
+        if h0.is_finite() {
+            let (cy, top) = (1e3 * centre, 1e3 * h0);
+            let half = 0.5 * st.measured.width_mm;
+            let v = vec![(cy - half, top), (cy, top - st.measured.depth_mm), (cy + half, top)];
+            c.draw_series(LineSeries::new(v, RED.stroke_width(2))).map_err(err(&path))?;
+        }
+        root.present().map_err(err(&path))?;
+        drop(c);
+        drop(root);
+        files.push(path);
+    }
+    Ok(files)
+}

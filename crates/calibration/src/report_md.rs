@@ -140,7 +140,7 @@ pub fn markdown_text(r: &Report) -> String {
         let _ = writeln!(s, "| {} = {} | {} | {} |", rsm::factor_letter(i), f.name, fmt(f.low), fmt(f.high));
     }
     for (f, val) in &r.fixed {
-        let _ = writeln!(s, "\nHeld at the screening centre: {} = {}.", f.name, fmt(*val));
+        let _ = writeln!(s, "\nHeld (not selected): {} = {}.", f.name, fmt(*val));
     }
     let _ = writeln!(
         s,
@@ -224,4 +224,73 @@ pub fn markdown_text(r: &Report) -> String {
         v.mean_deg, v.std_dev_deg, v.deviation_from_target_percent, v.deviation_from_prediction_deg
     );
     s
+}
+
+/// Writes `furrow_report.json`, `furrow_report.md` and a cross-section plot
+/// per station into `dir`.
+pub fn write_furrow_report(
+    report: &crate::verify_furrow::FurrowReport,
+    dir: &Path,
+) -> Result<ReportFiles, CalibError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CalibError::Io { path: dir.display().to_string(), reason: e.to_string() })?;
+    let json = dir.join("furrow_report.json");
+    write(&json, &serde_json::to_string_pretty(report).expect("report serializes"))?;
+    let plots = plots::furrow_sections(report, dir)?;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Furrow verification\n");
+    if report.measurement.example {
+        let _ = writeln!(
+            s,
+            "**The measurement file is an EXAMPLE, not a measurement** ({}). Replace it with your own.\n",
+            report.measurement.description
+        );
+    } else {
+        let _ = writeln!(s, "Measurement: {}.\n", report.measurement.description);
+    }
+    let _ = writeln!(
+        s,
+        "Fidelity `{}`, {} seed(s), coarse graining s = {}. Comprehensive error (Eq. 8) {:.2} %: width {:.2} %, depth {:.2} %. \
+         Steady draught force {:.2} N, vertical force {:.2} N{}.\n",
+        report.fidelity,
+        report.seeds.len(),
+        report.config.coarse_graining,
+        report.comprehensive_error_percent,
+        report.width_error_percent,
+        report.depth_error_percent,
+        report.draught_force_n,
+        report.vertical_force_n,
+        report.draught_force_error_percent.map_or(String::new(), |e| format!(" ({e:.2} % from the measured)"))
+    );
+    let _ = writeln!(
+        s,
+        "| station | measured x (m) | simulated x (m) | W_P (mm) | W_S (mm) | width error (%) | V_P (mm) | V_S (mm) | depth error (%) | Eq. 8 (%) |\n|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for (i, st) in report.stations.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "| {} | {:.3} | {:.3} | {:.1} | {:.1} | {:.2} | {:.1} | {:.1} | {:.2} | {:.2} |",
+            i + 1,
+            st.measured.x_m,
+            st.simulated_x_m,
+            st.measured.width_mm,
+            st.simulated_width_mm,
+            st.width_error_percent,
+            st.measured.depth_mm,
+            st.simulated_depth_mm,
+            st.depth_error_percent,
+            st.comprehensive_error_percent
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nThe paper reports 14.02 % (width), 9.18 % (depth), 11.60 % (Eq. 8) for its own measurements.\n"
+    );
+    for p in &plots {
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        let _ = writeln!(s, "![{name}]({name})");
+    }
+    let markdown = dir.join("furrow_report.md");
+    write(&markdown, &s)?;
+    Ok(ReportFiles { json, markdown, plots })
 }

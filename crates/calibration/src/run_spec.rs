@@ -1,7 +1,7 @@
 //! One simulation as data: scenario, config, model, seed. Its content hash
 //! is the cache key; serialized, it is a job file.
 
-use scenarios::{run_collapse, CollapseConfig, Observables, Provenance, SoilModel};
+use scenarios::{run_collapse, run_furrow, CollapseConfig, FurrowConfig, Observables, Provenance, SoilModel};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -10,7 +10,7 @@ use crate::parameter::Parameter;
 
 /// Bumped whenever a change to the engine or scenarios changes results, so
 /// that old cache entries are not reused.
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r2");
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r4");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -18,6 +18,8 @@ pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), 
 pub enum Scenario {
     /// The lateral-wall collapse.
     Collapse(CollapseConfig),
+    /// The soil-bin furrow.
+    Furrow(FurrowConfig),
     /// A closed-form angle of repose (see [`SyntheticAngle`]): tests the
     /// pipeline's statistics and bookkeeping in milliseconds.
     Synthetic(SyntheticAngle),
@@ -100,6 +102,7 @@ impl RunSpec {
         let wrap = |source| CalibError::Run { label: self.label.clone(), source };
         let mut obs = match &self.scenario {
             Scenario::Collapse(c) => run_collapse(&self.model, c, self.seed).map_err(wrap)?,
+            Scenario::Furrow(c) => run_furrow(&self.model, c, self.seed).map_err(wrap)?,
             Scenario::Synthetic(a) => a.run(&self.model, self.seed),
         };
         obs.provenance.fidelity = self.fidelity.clone();

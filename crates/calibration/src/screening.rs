@@ -6,8 +6,8 @@
 //! such a round: its censored fit has no maximum). The round then moves
 //! real factors' ranges to their low-angle ends, the end the (biased, but
 //! correctly signed) effect points away from, or the low end when the
-//! effect is zero: the new range is centred on that end with half the
-//! span, kept inside the parameter's physical domain. Which factors move:
+//! effect is zero: the new range is centred on that end with a quarter of
+//! the span, kept inside the parameter's physical domain. Which factors move:
 //! all of them when every run stood (nothing is known), otherwise those
 //! whose effect is at least a quarter of the largest. The analysis of the
 //! last round uses, when some runs stand, the censored-normal likelihood
@@ -108,18 +108,20 @@ pub fn run_screening(
                 RunRecord::new(sp, coded.clone(), settings_of(&factors, &values), o)
             })
             .collect();
-        check_measured(&runs)?;
+        let ok = measured(&runs, &mut notes);
         let censored = runs.iter().filter(|r| r.stands).count();
         let names: Vec<String> = factors.iter().map(|f| f.name.clone()).collect();
         let dummy: Vec<bool> = factors.iter().map(FactorSpec::is_dummy).collect();
-        let y: Vec<f64> = runs.iter().map(|r| r.angle_deg).collect();
-        let effects = screen(&names, &dummy, &design.runs, &y)?;
+        let x_ok: Vec<Vec<f64>> = ok.iter().map(|&i| design.runs[i].clone()).collect();
+        let runs_ok: Vec<RunRecord> = ok.iter().map(|&i| runs[i].clone()).collect();
+        let y: Vec<f64> = runs_ok.iter().map(|r| r.angle_deg).collect();
+        let effects = screen(&names, &dummy, &x_ok, &y)?;
         let fraction = censored as f64 / runs.len() as f64;
         if fraction > s.max_censored_fraction && rounds.len() < s.max_contractions {
             let moved = contract(&factors, &effects);
             let action = format!(
                 "{censored} of {} runs stood (90°): saturated beyond {:.0} %; moved to the low-angle end with \
-                 half the span: {}",
+                 a quarter of the span: {}",
                 runs.len(),
                 100.0 * s.max_censored_fraction,
                 describe(&factors, &moved)
@@ -136,7 +138,7 @@ pub fn run_screening(
                 runs.len()
             ));
         }
-        let (method, slopes) = analyse(&factors, &design.runs, &runs, &effects, &mut notes);
+        let (method, slopes) = analyse(&factors, &x_ok, &runs_ok, &effects, &mut notes);
         let selected = select(&slopes, s.alpha, s.min_factors, s.max_factors, &mut notes);
         let action = format!(
             "{censored} of {} runs stood; analysed by {method}; selected {}",
@@ -148,15 +150,22 @@ pub fn run_screening(
     }
 }
 
-/// Every run must have a measured angle.
-pub(crate) fn check_measured(runs: &[RunRecord]) -> Result<(), CalibError> {
-    if let Some(r) = runs.iter().find(|r| !r.angle_deg.is_finite()) {
-        return Err(CalibError::Stuck(format!(
-            "run {} ({}) gave no measurable angle: the heap slope holds fewer than three stations",
-            r.label, r.key
-        )));
+/// Indices of the runs with a measured angle; a note for each without
+/// (the heap's slope held fewer than three stations: the run is reported
+/// and left out of the analysis, as a missing observation).
+pub(crate) fn measured(runs: &[RunRecord], notes: &mut Vec<String>) -> Vec<usize> {
+    let mut ok = Vec::new();
+    for (i, r) in runs.iter().enumerate() {
+        if r.angle_deg.is_finite() {
+            ok.push(i);
+        } else {
+            notes.push(format!(
+                "run {} gave no measurable angle (fewer than three stations on the slope); left out of the analysis",
+                r.label
+            ));
+        }
     }
-    Ok(())
+    ok
 }
 
 fn describe(old: &[FactorSpec], new: &[FactorSpec]) -> String {
@@ -170,7 +179,7 @@ fn describe(old: &[FactorSpec], new: &[FactorSpec]) -> String {
         .join("; ")
 }
 
-/// Moves real factors' ranges to their low-angle ends (half the span):
+/// Moves real factors' ranges to their low-angle ends (a quarter of the span):
 /// every factor when no effect was seen at all (every run stood), else
 /// those whose |effect| is at least a quarter of the largest.
 fn contract(factors: &[FactorSpec], effects: &Screening) -> Vec<FactorSpec> {
@@ -186,19 +195,10 @@ fn contract(factors: &[FactorSpec], effects: &Screening) -> Vec<FactorSpec> {
             if f.is_dummy() || (largest > 0.0 && e.effect.abs() < 0.25 * largest) {
                 return f.clone();
             }
-            let end = if e.effect < 0.0 { f.high } else { f.low };
-            let quarter = 0.25 * (f.high - f.low);
-            let (dlo, dhi) = f.parameter.domain();
-            let (mut lo, mut hi) = (end - quarter, end + quarter);
-            if lo < dlo {
-                hi += dlo - lo;
-                lo = dlo;
-            }
-            if hi > dhi {
-                lo -= hi - dhi;
-                hi = dhi;
-            }
-            FactorSpec { low: lo.max(dlo), high: hi, ..f.clone() }
+            let (lo, hi) = f.scale_range();
+            let end = if e.effect < 0.0 { hi } else { lo };
+            let eighth = 0.125 * (hi - lo);
+            f.with_scale_range(end - eighth, end + eighth)
         })
         .collect()
 }

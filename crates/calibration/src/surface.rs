@@ -27,7 +27,7 @@ use crate::error::CalibError;
 use crate::record::{model_at, run_spec, settings_of, RunRecord};
 use crate::run_spec::Scenario;
 use crate::runner::Runner;
-use crate::screening::check_measured;
+use crate::screening::measured;
 
 /// A term of the fitted surface.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,12 +61,14 @@ pub struct SurfaceFit {
     pub lr_tests: Option<Vec<LrTest>>,
     /// Censored: σ of the latent response.
     pub sigma: Option<f64>,
-    /// Least squares: the equation in actual units (SI), term by term.
+    /// Least squares: the equation in actual units (SI; ln of the value for
+    /// a log-scale factor), term by term.
     pub actual_equation: Option<Vec<(String, f64)>>,
     /// Censored: the least-squares ANOVA through the 90° values, for
     /// comparison only (biased).
     pub biased_least_squares_anova: Option<Anova>,
-    /// Prediction at each run (latent for the censored fit).
+    /// Prediction at each run used in the fit (latent for the censored
+    /// fit), in the order of the runs.
     pub predicted: Vec<f64>,
 }
 
@@ -161,10 +163,10 @@ pub fn run_surface(
                 RunRecord::new(sp, c.clone(), settings_of(&factors, &v), o)
             })
             .collect();
-        check_measured(&runs)?;
+        let ok = measured(&runs, &mut notes);
         let censored = runs.iter().filter(|r| r.stands).count();
-        let x: Vec<Vec<f64>> = design.runs.clone();
-        let y: Vec<f64> = runs.iter().map(|r| r.angle_deg).collect();
+        let x: Vec<Vec<f64>> = ok.iter().map(|&i| design.runs[i].clone()).collect();
+        let y: Vec<f64> = ok.iter().map(|&i| runs[i].angle_deg).collect();
         let fitted = fit_surface(cfg, &factors, &x, &y, censored);
         match fitted {
             Ok(fit) => {
@@ -228,9 +230,13 @@ fn fit_surface(
         let red = backward_eliminate(&full, x, y, alpha)?;
         let f = red.fit;
         let an = anova(&f)?;
+        // A log-scale factor's equation is in ln(value).
         let coding: Vec<Coding> = factors
             .iter()
-            .map(|fs| Coding::from_range(&fs.name, fs.low, fs.high))
+            .map(|fs| {
+                let (lo, hi) = fs.scale_range();
+                Coding::from_range(&fs.name, lo, hi)
+            })
             .collect::<Result<_, _>>()?;
         let eq = actual_equation(&f, &coding)?.into_iter().map(|(t, c)| (t.name(), c)).collect();
         return Ok(SurfaceFit {

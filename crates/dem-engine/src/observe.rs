@@ -23,6 +23,36 @@ pub fn contact_count<L: ContactLaw>(sim: &Simulation<L>) -> usize {
     n + nl.far.iter().filter(|f| touching(f.i as usize, f.j as usize)).count()
 }
 
+/// Mean overlap of the particle-particle contacts over the mean radius of
+/// each pair (0 without contacts): how far a soft model is pressed beyond
+/// the small-strain range that Hertz contacts describe.
+pub fn mean_overlap_ratio<L: ContactLaw>(sim: &Simulation<L>) -> f64 {
+    let p = sim.particles();
+    let nl = sim.neighbors();
+    let d = &sim.config().domain;
+    let (mut sum, mut n) = (0.0, 0usize);
+    let mut add = |i: usize, j: usize| {
+        let ov = p.radius[i] + p.radius[j] - d.delta(&p.position[i], &p.position[j]).norm();
+        if ov >= 0.0 {
+            sum += ov / (0.5 * (p.radius[i] + p.radius[j]));
+            n += 1;
+        }
+    };
+    for i in 0..p.len().min(nl.start.len().saturating_sub(1)) {
+        for e in nl.start[i] as usize..nl.start[i + 1] as usize {
+            add(i, nl.partner[e] as usize);
+        }
+    }
+    for f in &nl.far {
+        add(f.i as usize, f.j as usize);
+    }
+    if n == 0 {
+        0.0
+    } else {
+        sum / n as f64
+    }
+}
+
 /// Mean particle-particle contacts per particle (as LAMMPS's
 /// `compute contact/atom` averaged): `2 × pairs / N`.
 pub fn coordination_number<L: ContactLaw>(sim: &Simulation<L>) -> f64 {

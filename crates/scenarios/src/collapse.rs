@@ -103,7 +103,7 @@ impl CollapseConfig {
             settle_max_time: 2.0,
             flow_time: (0.2, 3.0),
             rest_window: 0.1,
-            rest_tolerance: 0.25e-3,
+            rest_tolerance: 0.5e-3,
             station_width: 5e-3,
             slope_band: (0.2, 0.8),
             time_step: None,
@@ -325,7 +325,7 @@ pub fn run_collapse(
     // convention (its Tables 3 and 6) that is a standing block too.
     let two_stations = 2.0 * cfg.station_width.max(2.0 * r);
     let mut stands = front < l + two_stations;
-    let mut angle = if stands { None } else { slope_angle(&profile, cfg.slope_band.0, cfg.slope_band.1) };
+    let mut angle = if stands { None } else { slope_angle(&profile, cfg.slope_band.0, cfg.slope_band.1, l) };
     if angle.is_none() && front < l + 2.5 * two_stations {
         stands = true;
     }

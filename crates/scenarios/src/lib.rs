@@ -11,22 +11,28 @@
 //! between 20 % and 80 % of its height, see `surface.rs`), because an angle
 //! of repose depends on how it is measured as much as on the soil.
 //!
-//! Today: the lateral-wall collapse ([`run_collapse`]), and the measurements
-//! of the two scenarios still to come: furrow width and depth from a
-//! cross-section ([`measure_section`], the paper's Fig. 10 and Eq. 8) and
-//! the Mohr-Coulomb fit of a shear test ([`fit_mohr_coulomb`]).
+//! Scenarios: the lateral-wall collapse ([`run_collapse`]), the soil-bin
+//! furrow ([`run_furrow`]) and the direct shear test ([`run_shear`]), with
+//! their measurements: the heap's slope
+//! (`surface.rs`), furrow width and depth from a cross-section
+//! ([`measure_section`], the paper's Fig. 10 and Eq. 8), and the
+//! Mohr-Coulomb fit of a shear test ([`fit_mohr_coulomb`]).
 
 mod collapse;
+mod furrow;
 mod furrow_section;
 mod mohr_coulomb;
 mod observables;
+mod shear;
 mod soil;
 mod surface;
 
 pub use collapse::{run_collapse, CollapseConfig, Fidelity, Release};
+pub use furrow::{opener_mesh, run_furrow, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
 pub use observables::{Observables, Profile, Provenance, Scalar};
+pub use shear::{overlap_area, run_shear, ShearConfig};
 pub use soil::{SoilModel, SOIL, WALL};
 pub use surface::{slope_angle, surface_profile, SurfaceProfile};
 

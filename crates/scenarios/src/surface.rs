@@ -4,10 +4,10 @@
 //! into stations along x, each a bin of width `dx`; at each station the
 //! surface height is the highest particle top (z + r) in the bin, taken per
 //! strip across the width and averaged over the strips that hold
-//! particles. The slope is the part of the profile after the highest
-//! station whose height lies between `low_fraction` and `high_fraction` of
-//! the maximum height; a least-squares line through those stations gives
-//! the angle, `atan(−slope)`.
+//! particles. The slope is the contiguous part of the profile after the
+//! highest station inside the box (see [`slope_angle`]) whose height lies
+//! between `low_fraction` and `high_fraction` of that peak; a least-squares
+//! line through those stations gives the angle, `atan(−slope)`.
 
 use serde::{Deserialize, Serialize};
 
@@ -61,22 +61,40 @@ pub fn surface_profile(
 }
 
 /// Slope angle (degrees) of the descending part of a profile between the
-/// given fractions of its maximum height; `None` when fewer than three
+/// given fractions of its peak height; `None` when fewer than three
 /// stations fall in that band.
-pub fn slope_angle(p: &SurfaceProfile, low_fraction: f64, high_fraction: f64) -> Option<f64> {
-    let (imax, hmax) = p
-        .h
-        .iter()
-        .enumerate()
-        .filter(|(_, h)| !h.is_nan())
-        .fold((0, f64::NEG_INFINITY), |a, (i, h)| if *h > a.1 { (i, *h) } else { a });
+///
+/// The peak is the highest station at x ≤ `peak_before` (the box's end for
+/// a collapse: the heap that stays against the back wall, so that a chunk
+/// of cohesive soil that broke off and toppled onto the floor further out
+/// is not taken for the heap). The band is the contiguous run of stations
+/// after the peak until the surface first drops below `low_fraction` of
+/// the peak or a station is empty, restricted to heights at or below
+/// `high_fraction`.
+pub fn slope_angle(
+    p: &SurfaceProfile,
+    low_fraction: f64,
+    high_fraction: f64,
+    peak_before: f64,
+) -> Option<f64> {
+    let (imax, hmax) =
+        p.h.iter()
+            .enumerate()
+            .filter(|(i, h)| !h.is_nan() && p.x[*i] <= peak_before)
+            .fold((0, f64::NEG_INFINITY), |a, (i, h)| if *h > a.1 { (i, *h) } else { a });
     if !hmax.is_finite() || hmax <= 0.0 {
         return None;
     }
-    let pts: Vec<(f64, f64)> = (imax..p.x.len())
-        .filter(|&i| !p.h[i].is_nan() && p.h[i] >= low_fraction * hmax && p.h[i] <= high_fraction * hmax)
-        .map(|i| (p.x[i], p.h[i]))
-        .collect();
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for i in imax..p.x.len() {
+        let h = p.h[i];
+        if h.is_nan() || h < low_fraction * hmax {
+            break;
+        }
+        if h <= high_fraction * hmax {
+            pts.push((p.x[i], h));
+        }
+    }
     if pts.len() < 3 {
         return None;
     }

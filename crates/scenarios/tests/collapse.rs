@@ -37,9 +37,32 @@ fn synthetic_heap_slope_is_recovered_within_half_a_degree() {
     for angle in [25.0, 40.0, 53.0, 65.0] {
         let (c, r) = synthetic_heap(angle);
         let p = surface_profile(&c, &r, (0.0, 0.2), 2.5e-3, (0.0, 0.03), 3);
-        let got = slope_angle(&p, 0.2, 0.8).unwrap();
+        let got = slope_angle(&p, 0.2, 0.8, f64::INFINITY).unwrap();
         assert!((got - angle).abs() < 0.5, "heap at {angle}°: measured {got}°");
     }
+}
+
+#[test]
+fn a_toppled_chunk_beyond_the_box_is_not_taken_for_the_heap() {
+    // A 40° heap against the back wall, and a taller detached chunk (a flat
+    // slab of cohesive soil that broke off) lying on the floor further out.
+    let (mut c, _) = synthetic_heap(40.0);
+    let r = 2.5e-3;
+    let peak = c.iter().map(|p| p[2] + r).fold(0.0, f64::max);
+    let mut x = 0.17;
+    while x < 0.2 {
+        for k in 0..6 {
+            c.push([x, 0.005 + 0.005 * k as f64, 1.2 * peak - r]);
+        }
+        x += r;
+    }
+    let radii = vec![r; c.len()];
+    let p = surface_profile(&c, &radii, (0.0, 0.2), 2.5e-3, (0.0, 0.03), 3);
+    // Searching the whole profile finds the chunk's flat top: no slope.
+    assert!(slope_angle(&p, 0.2, 0.8, f64::INFINITY).is_none_or(|a| (a - 40.0).abs() > 5.0));
+    // Searching the box (the heap's peak is at the back wall) finds 40°.
+    let got = slope_angle(&p, 0.2, 0.8, 0.13).unwrap();
+    assert!((got - 40.0).abs() < 0.5, "{got}");
 }
 
 fn test_run(model: &SoilModel) -> Observables {

@@ -1,0 +1,364 @@
+//! The direct shear test: a split cylindrical box (the usual ZJ strain-
+//! controlled apparatus, 61.8 mm diameter, 20 mm high), a normal stress held
+//! by a servo-controlled lid, the lower half driven sideways at a constant
+//! rate; the peak shear stress at each normal stress, and the Mohr-Coulomb
+//! line through them (friction angle and cohesion).
+//!
+//! Set-up, for each normal stress a fresh sample (same seed, as a lab
+//! prepares a new specimen per load): the box is two rings (triangle-mesh
+//! prisms, `facets` sides, meeting at mid-height without a gap) on a floor
+//! plane; the factory fills a box around the rings and the particles
+//! outside the circle are left out; the soil settles under gravity. The lid
+//! (a plane) then comes down under servo control until the normal stress it
+//! measures has stayed within `servo_tolerance` of the target for 20
+//! control steps (consolidation). The lower ring and the floor then move along +x at
+//! `shear_speed` for `shear_displacement` while the lid keeps the stress.
+//!
+//! Measurements: the shear force is the x load of the particles on the
+//! upper half of the box (upper ring and lid, which a real apparatus holds
+//! together), the shear stress that force over the contact area of two
+//! circles of radius R offset by the displacement δ,
+//! `A(δ) = 2R²(θ − sin θ cos θ)` with `θ = acos(δ / 2R)`, and the normal
+//! stress the lid's load over the same area. The peak is the largest shear
+//! stress over the displacement. The servo moves the lid by
+//! `v = v_max · clamp((σ − σ_target) / σ_target, −1, 1)` each control step
+//! (a plane displaced in place, so it carries no velocity into the contact
+//! damping). Reported with each stress: the mean overlap over the radius
+//! (a soft model at high stress is outside the range where Hertz contacts
+//! mean anything), the servo's mean relative error on the normal stress
+//! during shear (`normal_stress_error`, the worst stress), and the inertial
+//! number `I = γ̇ d √(ρ/σ)` with the
+//! shear-band thickness taken as ten diameters (quasi-static below 10⁻³).
+
+use dem_contact::Vec3;
+use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
+use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
+use dem_engine::walls::{TriMesh, WallShape};
+use dem_engine::{Domain, Region, SimConfig, Simulation, Wall, WallMotion};
+use serde::{Deserialize, Serialize};
+
+use crate::collapse::Fidelity;
+use crate::mohr_coulomb::fit_mohr_coulomb;
+use crate::observables::{Observables, Profile, Provenance};
+use crate::soil::{SoilModel, SOIL, WALL};
+use crate::ScenarioError;
+
+/// The direct shear set-up (SI units).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShearConfig {
+    /// Inner diameter of the box (m). ZJ: 0.0618.
+    pub diameter: f64,
+    /// Sample height, the two halves together (m). ZJ: 0.020.
+    pub height: f64,
+    /// Sides of the polygon approximating each ring.
+    pub facets: usize,
+    /// Particle radius (m).
+    pub particle_radius: f64,
+    /// Particles in the sample.
+    pub particles: usize,
+    /// Normal stresses (Pa). ZJ practice: 100, 200, 300, 400 kPa.
+    pub normal_stresses: Vec<f64>,
+    /// Speed of the lower half (m/s).
+    pub shear_speed: f64,
+    /// Shear displacement (m).
+    pub shear_displacement: f64,
+    /// Largest lid speed of the servo (m/s).
+    pub servo_speed: f64,
+    /// Consolidation ends within this relative error of the target stress.
+    pub servo_tolerance: f64,
+    /// Steps between servo updates and samples.
+    pub control_every: u64,
+    /// Settle detector after filling.
+    pub settle: SettleDetector,
+    /// Longest settling after filling (s).
+    pub settle_max_time: f64,
+    /// Longest consolidation (s).
+    pub consolidation_max_time: f64,
+    /// Time step (s); `None`: 20 % of the Rayleigh step.
+    pub time_step: Option<f64>,
+}
+
+impl ShearConfig {
+    /// A preset. `paper` and `quick`: the ZJ box at 100-400 kPa with the
+    /// paper's 2.5 mm particles (the paper did not simulate this test; the
+    /// box holds about 550 of them); `quick` shears 5 mm instead of 6 mm.
+    /// `test`: three stresses up to 120 kPa, 3 mm.
+    pub fn preset(f: Fidelity) -> Self {
+        let r: f64 = 2.5e-3;
+        let (d, h) = (0.0618, 0.020);
+        let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+        let n = (0.58 * std::f64::consts::PI * 0.25 * d * d * h / v).round() as usize;
+        let base = Self {
+            diameter: d,
+            height: h,
+            facets: 36,
+            particle_radius: r,
+            particles: n,
+            normal_stresses: vec![100e3, 200e3, 300e3, 400e3],
+            shear_speed: 0.02,
+            shear_displacement: 0.006,
+            servo_speed: 0.05,
+            servo_tolerance: 0.02,
+            control_every: 10,
+            settle: SettleDetector::default(),
+            settle_max_time: 0.5,
+            consolidation_max_time: 0.3,
+            time_step: None,
+        };
+        match f {
+            Fidelity::Paper => base,
+            Fidelity::Quick => Self { shear_displacement: 0.005, ..base },
+            Fidelity::Test => Self {
+                normal_stresses: vec![40e3, 80e3, 120e3],
+                shear_displacement: 0.003,
+                shear_speed: 0.03,
+                ..base
+            },
+        }
+    }
+
+    /// Checks the set-up; errors name the field.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let bad = |field: &str, reason: String| Err(ScenarioError::Config { field: field.into(), reason });
+        let r = self.particle_radius;
+        if !(r.is_finite() && r > 0.0) {
+            return bad("particle_radius", format!("{r} must be > 0"));
+        }
+        if !(self.diameter.is_finite() && self.diameter > 4.0 * r) {
+            return bad("diameter", format!("{} m must exceed two particle diameters", self.diameter));
+        }
+        if !(self.height.is_finite() && self.height > 4.0 * r) {
+            return bad("height", format!("{} m must exceed two particle diameters", self.height));
+        }
+        if self.facets < 8 {
+            return bad("facets", "at least 8 sides are needed".into());
+        }
+        let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+        let cap = 0.64 * std::f64::consts::PI * 0.25 * self.diameter.powi(2) * self.height / v;
+        if self.particles == 0 || self.particles as f64 > cap {
+            return bad("particles", format!("{} must lie in 1..{cap:.0} for the box", self.particles));
+        }
+        if self.normal_stresses.len() < 2 {
+            return bad("normal_stresses", "at least two are needed for a Mohr-Coulomb line".into());
+        }
+        if let Some((i, s)) =
+            self.normal_stresses.iter().enumerate().find(|(_, s)| !(s.is_finite() && **s > 0.0))
+        {
+            return bad(&format!("normal_stresses[{i}]"), format!("{s} Pa must be > 0"));
+        }
+        for (name, x) in [
+            ("shear_speed", self.shear_speed),
+            ("shear_displacement", self.shear_displacement),
+            ("servo_speed", self.servo_speed),
+            ("servo_tolerance", self.servo_tolerance),
+        ] {
+            if !(x.is_finite() && x > 0.0) {
+                return bad(name, format!("{x} must be > 0"));
+            }
+        }
+        if self.shear_displacement >= 0.5 * self.diameter {
+            return bad("shear_displacement", "must stay below half the diameter".into());
+        }
+        if self.control_every == 0 {
+            return bad("control_every", "must be > 0".into());
+        }
+        Ok(())
+    }
+}
+
+/// A ring of `n` flat facets, inner radius `radius` at the vertices, from
+/// z0 to z1, centred on (cx, cy).
+fn ring(radius: f64, z0: f64, z1: f64, n: usize, cx: f64, cy: f64) -> Result<TriMesh, ScenarioError> {
+    let p = |k: usize, z: f64| {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+        Vec3::new(cx + radius * a.cos(), cy + radius * a.sin(), z)
+    };
+    let mut tris = Vec::with_capacity(2 * n);
+    for k in 0..n {
+        let (a0, a1, b0, b1) = (p(k, z0), p(k + 1, z0), p(k, z1), p(k + 1, z1));
+        tris.push([a0, a1, b1]);
+        tris.push([a0, b1, b0]);
+    }
+    Ok(TriMesh::from_triangles("ring", &tris)?)
+}
+
+/// Contact area of two circles of radius `r` offset by `d`.
+pub fn overlap_area(r: f64, d: f64) -> f64 {
+    let t = (d / (2.0 * r)).clamp(0.0, 1.0).acos();
+    2.0 * r * r * (t - t.sin() * t.cos())
+}
+
+/// One normal stress's outcome.
+struct Stage {
+    normal: f64,
+    peak: f64,
+    displacement: Vec<f64>,
+    shear: Vec<f64>,
+    overlap: f64,
+    consolidated: bool,
+    stress_error: f64,
+}
+
+fn shear_one(model: &SoilModel, cfg: &ShearConfig, target: f64, seed: u64) -> Result<Stage, ScenarioError> {
+    let (rad, h, r) = (0.5 * cfg.diameter, cfg.height, cfg.particle_radius);
+    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    // Fill a square prism around the cylinder at a packing of 0.3 and keep
+    // the particles inside the circle.
+    let in_box = (cfg.particles as f64 * 4.0 / std::f64::consts::PI).ceil() as usize;
+    let fill_h = (in_box as f64 * v / (0.3 * cfg.diameter * cfg.diameter)).max(2.0 * h);
+    let top = fill_h + 0.01;
+    let margin = cfg.shear_displacement + 0.01;
+    let domain = Domain {
+        min: [-rad - 0.01, -rad - 0.01, -0.01],
+        max: [rad + margin, rad + 0.01, top + 0.01],
+        periodic: [false; 3],
+    };
+    let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
+    let mut sim = Simulation::new(config, model.laws, model.table()?)?;
+    let fill = RandomFill {
+        region: Region { min: [-rad, -rad, 0.0], max: [rad, rad, fill_h] },
+        sizes: SizeDistribution::Mono { radius: r },
+        material: SOIL,
+        target: FillTarget::Count(in_box),
+        seed,
+        max_attempts: 400_000,
+    };
+    let mut specs = fill.generate()?;
+    specs.retain(|s| s.position.x.hypot(s.position.y) <= rad - 1.05 * r);
+    specs.truncate(cfg.particles);
+    sim.add_particles(&specs)?;
+    let floor = sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
+    let lower =
+        sim.add_wall(Wall::mesh("lower ring", ring(rad, -0.002, 0.5 * h, cfg.facets, 0.0, 0.0)?, WALL))?;
+    let upper =
+        sim.add_wall(Wall::mesh("upper ring", ring(rad, 0.5 * h, top, cfg.facets, 0.0, 0.0)?, WALL))?;
+    let lid = sim.add_wall(Wall::plane("lid", Vec3::new(0.0, 0.0, top), -Vec3::z(), WALL))?;
+    cfg.settle.run_until_settled(&mut sim, 100, 0.05, cfg.settle_max_time)?;
+    // Bring the lid down to the highest particle top, then servo.
+    let p = sim.particles();
+    let z_top = p.position.iter().zip(&p.radius).map(|(x, r)| x.z + r).fold(0.0, f64::max);
+    set_lid(&mut sim, lid, z_top + 0.1 * r);
+    let dt = sim.time_step() * cfg.control_every as f64;
+    let servo = |sim: &mut Simulation<_>, area: f64| -> f64 {
+        let sigma = sim.wall_loads()[lid].force.z.abs() / area;
+        let e = ((sigma - target) / target).clamp(-1.0, 1.0);
+        let z = lid_height(sim, lid) + cfg.servo_speed * e * dt;
+        set_lid(sim, lid, z);
+        sigma
+    };
+    let area0 = std::f64::consts::PI * rad * rad;
+    let t_end = sim.time() + cfg.consolidation_max_time;
+    let mut consolidated = false;
+    let mut steady = 0;
+    while sim.time() < t_end {
+        sim.run(cfg.control_every)?;
+        let sigma = servo(&mut sim, area0);
+        steady = if ((sigma - target) / target).abs() < cfg.servo_tolerance { steady + 1 } else { 0 };
+        if steady >= 20 {
+            consolidated = true;
+            break;
+        }
+    }
+    // Shear: the lower ring and the floor move along +x.
+    let t0 = sim.time();
+    let t_stop = t0 + cfg.shear_displacement / cfg.shear_speed;
+    let motion = WallMotion {
+        velocity: Vec3::new(cfg.shear_speed, 0.0, 0.0),
+        start_time: t0,
+        stop_time: Some(t_stop),
+        removal_time: None,
+    };
+    sim.wall_mut(lower).motion = motion;
+    sim.wall_mut(floor).motion = motion;
+    let (mut disp, mut tau) = (Vec::new(), Vec::new());
+    let mut overlaps = Vec::new();
+    let mut errors = Vec::new();
+    while sim.time() < t_stop {
+        sim.run(cfg.control_every)?;
+        let d = cfg.shear_speed * (sim.time() - t0);
+        let area = overlap_area(rad, d);
+        let sigma = servo(&mut sim, area);
+        errors.push(((sigma - target) / target).abs());
+        let loads = sim.wall_loads();
+        let fx = loads[upper].force.x + loads[lid].force.x;
+        disp.push(d);
+        tau.push(fx.abs() / area);
+        if disp.len() % 20 == 0 {
+            overlaps.push(mean_overlap_ratio(&sim));
+        }
+    }
+    let peak = tau.iter().copied().fold(0.0, f64::max);
+    let overlap = overlaps.iter().sum::<f64>() / overlaps.len().max(1) as f64;
+    let stress_error = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
+    Ok(Stage { normal: target, peak, displacement: disp, shear: tau, overlap, consolidated, stress_error })
+}
+
+fn lid_height<L: dem_contact::ContactLaw>(sim: &Simulation<L>, lid: usize) -> f64 {
+    match &sim.walls()[lid].shape {
+        WallShape::Plane(p) => p.point.z,
+        WallShape::Mesh(_) => unreachable!("the lid is a plane"),
+    }
+}
+
+fn set_lid<L: dem_contact::ContactLaw>(sim: &mut Simulation<L>, lid: usize, z: f64) {
+    if let WallShape::Plane(p) = &mut sim.wall_mut(lid).shape {
+        p.point.z = z;
+    }
+}
+
+/// Runs the shear test at every normal stress and fits Mohr-Coulomb.
+pub fn run_shear(model: &SoilModel, cfg: &ShearConfig, seed: u64) -> Result<Observables, ScenarioError> {
+    cfg.validate()?;
+    let mut stages = Vec::new();
+    for &s in &cfg.normal_stresses {
+        stages.push(shear_one(model, cfg, s, seed)?);
+    }
+    let pts: Vec<(f64, f64)> = stages.iter().map(|s| (s.normal, s.peak)).collect();
+    let mc = fit_mohr_coulomb(&pts);
+    let area = std::f64::consts::PI * 0.25 * cfg.diameter * cfg.diameter;
+    let mut obs = Observables::new(Provenance {
+        scenario: "direct shear".into(),
+        fidelity: "custom".into(),
+        seed,
+        code_version: env!("CARGO_PKG_VERSION").into(),
+        inputs: serde_json::json!({ "model": model, "config": cfg }),
+    });
+    obs.scalar("friction_angle", mc.map_or(f64::NAN, |m| m.friction_angle_deg), "deg");
+    obs.scalar("cohesion", mc.map_or(f64::NAN, |m| m.cohesion), "Pa");
+    obs.scalar("cohesion_force", mc.map_or(f64::NAN, |m| m.cohesion_force(area)), "N");
+    obs.scalar("mohr_coulomb_r_squared", mc.map_or(f64::NAN, |m| m.r_squared), "");
+    let max_overlap = stages.iter().map(|s| s.overlap).fold(0.0, f64::max);
+    obs.scalar("max_mean_overlap_ratio", max_overlap, "");
+    obs.scalar("normal_stress_error", stages.iter().map(|s| s.stress_error).fold(0.0, f64::max), "");
+    obs.scalar("consolidated_all", if stages.iter().all(|s| s.consolidated) { 1.0 } else { 0.0 }, "");
+    let d = 2.0 * cfg.particle_radius;
+    let rho = model.soil.density;
+    let min_sigma = cfg.normal_stresses.iter().copied().fold(f64::INFINITY, f64::min);
+    obs.scalar("inertial_number", cfg.shear_speed / (10.0 * d) * d * (rho / min_sigma).sqrt(), "");
+    obs.profiles.insert(
+        "peak_shear_stress".into(),
+        Profile {
+            x: stages.iter().map(|s| s.normal).collect(),
+            y: stages.iter().map(|s| s.peak).collect(),
+            x_unit: "Pa".into(),
+            y_unit: "Pa".into(),
+        },
+    );
+    obs.profiles.insert(
+        "mean_overlap_ratio".into(),
+        Profile {
+            x: stages.iter().map(|s| s.normal).collect(),
+            y: stages.iter().map(|s| s.overlap).collect(),
+            x_unit: "Pa".into(),
+            y_unit: "".into(),
+        },
+    );
+    for (k, s) in stages.into_iter().enumerate() {
+        obs.profiles.insert(
+            format!("shear_curve_{}", k + 1),
+            Profile { x: s.displacement, y: s.shear, x_unit: "m".into(), y_unit: "Pa".into() },
+        );
+    }
+    Ok(obs)
+}

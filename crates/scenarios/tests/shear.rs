@@ -1,0 +1,69 @@
+//! The direct shear test: cohesionless spheres give a friction angle in the
+//! range the literature reports for such spheres; the area correction is
+//! the circle-overlap formula; bad set-ups are refused by name.
+
+use scenarios::*;
+
+fn stiff(surface_energy: f64) -> SoilModel {
+    // G = 50 MPa keeps overlaps near 1 % at these stresses.
+    let mut m = SoilModel::default();
+    m.soil.shear_modulus = 5.0e7;
+    m.soil_soil.static_friction = 0.5;
+    m.soil_soil.rolling_friction = 0.1;
+    m.soil_soil.surface_energy = surface_energy;
+    m
+}
+
+#[test]
+fn cohesionless_spheres_shear_like_spheres() {
+    let cfg = ShearConfig::preset(Fidelity::Test);
+    let dry = run_shear(&stiff(0.0), &cfg, 1).unwrap();
+    let phi = dry.get("friction_angle").unwrap();
+    // Monodisperse spheres with μ = 0.5 and a little rolling resistance:
+    // simulations report critical-state friction angles of about 20-25° and
+    // peaks up to about 35° for dense packings (Thornton 2000; Härtl and Ooi
+    // 2008); a poured, lightly consolidated sample sits at the low end.
+    assert!((15.0..36.0).contains(&phi), "friction angle {phi}");
+    assert!(dry.get("max_mean_overlap_ratio").unwrap() < 0.05, "stiff enough for Hertz");
+    assert!(dry.get("inertial_number").unwrap() < 1e-3, "quasi-static");
+    assert!(dry.get("mohr_coulomb_r_squared").unwrap() > 0.9, "a straight strength line");
+    let peaks = &dry.profiles["peak_shear_stress"];
+    assert!(
+        peaks.y.windows(2).all(|w| w[1] > w[0]),
+        "more normal stress, more shear strength: {:?}",
+        peaks.y
+    );
+    // The servo held the normal stress during shear.
+    let e = dry.get("normal_stress_error").unwrap();
+    assert!(e < 0.05, "mean normal-stress error {e}");
+}
+
+#[test]
+fn contact_area_of_offset_circles() {
+    let r = 0.0309;
+    assert!((overlap_area(r, 0.0) - std::f64::consts::PI * r * r).abs() < 1e-15);
+    assert!(overlap_area(r, 2.0 * r).abs() < 1e-15);
+    // Half overlap by the lens formula 2r²acos(d/2r) − (d/2)√(4r² − d²).
+    let d = 0.006;
+    let lens = 2.0 * r * r * (d / (2.0 * r)).acos() - 0.5 * d * (4.0 * r * r - d * d).sqrt();
+    assert!((overlap_area(r, d) - lens).abs() < 1e-15);
+}
+
+#[test]
+fn bad_shear_setups_name_the_field() {
+    let field = |edit: &dyn Fn(&mut ShearConfig)| {
+        let mut c = ShearConfig::preset(Fidelity::Quick);
+        edit(&mut c);
+        match c.validate() {
+            Err(ScenarioError::Config { field, .. }) => field,
+            other => panic!("{other:?}"),
+        }
+    };
+    ShearConfig::preset(Fidelity::Paper).validate().unwrap();
+    assert_eq!(field(&|c| c.normal_stresses = vec![1e5]), "normal_stresses");
+    assert_eq!(field(&|c| c.normal_stresses[2] = -5.0), "normal_stresses[2]");
+    assert_eq!(field(&|c| c.diameter = 0.005), "diameter");
+    assert_eq!(field(&|c| c.particles = 100_000), "particles");
+    assert_eq!(field(&|c| c.shear_displacement = 0.04), "shear_displacement");
+    assert_eq!(field(&|c| c.facets = 4), "facets");
+}
