@@ -486,5 +486,43 @@ pub fn run_checks(d: &PaperData) -> Vec<Check> {
     steepest_checks(d, &mut out);
     anova_checks(d, &mut out);
     optimum_checks(d, &mut out);
+    furrow_checks(d, &mut out);
     out
+}
+
+/// The furrow set-up: does the stated particle count fill the stated bin
+/// as deep as the stated furrow? (Random close-ish packing 0.6.)
+fn furrow_checks(d: &PaperData, out: &mut Vec<Check>) {
+    let Some(f) = d.other.get("furrow_setup") else { return };
+    let get = |k: &str| f.get(k).and_then(serde_json::Value::as_f64);
+    let (Some(n), Some(r), Some(l), Some(w), Some(depth)) = (
+        get("particles"),
+        get("particle_radius_mm"),
+        get("bin_length_mm"),
+        get("bin_width_mm"),
+        get("furrow_depth_mm"),
+    ) else {
+        return;
+    };
+    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let soil = n * v / (0.6 * l * w);
+    let ok = soil >= depth;
+    out.push(Check {
+        id: "furrow.soil_depth".into(),
+        what: "soil depth (mm) that the stated particle count gives in the stated bin, against the furrow depth".into(),
+        paper: Some(depth),
+        ours: Some(soil),
+        ours_corrected: None,
+        difference: Some(soil - depth),
+        verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
+        reason: if ok {
+            "the soil is at least as deep as the furrow".into()
+        } else {
+            format!(
+                "{n:.0} particles of radius {r} mm fill the {l:.0} x {w:.0} mm bin only {soil:.1} mm deep at a packing \
+                 of 0.6, less than the {depth} mm furrow; a 90 mm furrow needs at least {:.2e}",
+                0.6 * l * w * depth / v
+            )
+        },
+    });
 }

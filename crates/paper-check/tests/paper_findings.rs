@@ -75,3 +75,14 @@ fn bad_data_files_name_file_and_field() {
     assert!(e.contains("table6_box_behnken.csv") && e.contains("line 2 column 4"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_furrow_bin_cannot_be_filled_by_the_stated_particles() {
+    let c = checks();
+    let f = get(&c, "furrow.soil_depth");
+    // By hand: 4.5e5 × 4/3 π 2.5³ mm³ = 2.945e7 mm³; / (0.6 × 2000 × 600 mm²)
+    // = 40.9 mm, against a 90 mm furrow.
+    assert!((f.ours.unwrap() - 40.906).abs() < 0.01, "{:?}", f.ours);
+    assert_eq!(f.paper, Some(90.0));
+    assert_eq!(f.verdict, Verdict::NotReproduced);
+}

@@ -4,8 +4,10 @@
 //! soil settles until it is at rest, one lateral wall (at x = box length) is
 //! removed at once or lifted at a set speed, the soil flows out onto the
 //! floor and comes to rest; the angle of repose is the slope of its free
-//! surface (method in `surface.rs`), 90° when the block stands (its front
-//! moved less than two profile stations, 10 mm by default, past the wall).
+//! surface (method in `surface.rs`), 90° when the block stands: its front
+//! moved less than two profile stations (10 mm by default) past the wall,
+//! or it ends in a vertical face (a block that slid without slumping), or
+//! its face is too steep to hold three stations of slope.
 
 use dem_contact::Vec3;
 use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
@@ -16,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::observables::{Observables, Profile, Provenance};
 use crate::soil::{SoilModel, SOIL, WALL};
-use crate::surface::{slope_angle, surface_profile};
+use crate::surface::{ends_in_a_face, slope_angle, surface_profile};
 use crate::ScenarioError;
 
 /// How the lateral wall goes.
@@ -323,8 +325,11 @@ pub fn run_collapse(
     // a little further but is too steep to hold three stations in the
     // slope band is steeper than the band can measure: by the paper's
     // convention (its Tables 3 and 6) that is a standing block too.
+    // A block that slid forward without slumping keeps a vertical face: its
+    // profile ends before it reaches the slope band's lower edge. It did
+    // not form a heap, and by the same convention it stands.
     let two_stations = 2.0 * cfg.station_width.max(2.0 * r);
-    let mut stands = front < l + two_stations;
+    let mut stands = front < l + two_stations || ends_in_a_face(&profile, cfg.slope_band.0, l);
     let mut angle = if stands { None } else { slope_angle(&profile, cfg.slope_band.0, cfg.slope_band.1, l) };
     if angle.is_none() && front < l + 2.5 * two_stations {
         stands = true;

@@ -34,7 +34,7 @@ pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
 pub use observables::{Observables, Profile, Provenance, Scalar};
 pub use shear::{overlap_area, run_shear, ShearConfig};
 pub use soil::{SoilModel, SOIL, WALL};
-pub use surface::{slope_angle, surface_profile, SurfaceProfile};
+pub use surface::{ends_in_a_face, slope_angle, surface_profile, SurfaceProfile};
 
 use thiserror::Error;
 

@@ -108,3 +108,30 @@ pub fn slope_angle(
     }
     Some((-sxy / sxx).atan().to_degrees())
 }
+
+/// Whether the profile, walked from its peak at x ≤ `peak_before` as
+/// [`slope_angle`] walks it, ends (an empty station or the end of the
+/// profile) before it ever drops below `low_fraction` of the peak: the
+/// material ends in a vertical face, a block (standing or slid), not a heap.
+pub fn ends_in_a_face(p: &SurfaceProfile, low_fraction: f64, peak_before: f64) -> bool {
+    let Some((imax, hmax)) =
+        p.h.iter().enumerate().filter(|(i, h)| !h.is_nan() && p.x[*i] <= peak_before).fold(
+            None,
+            |a: Option<(usize, f64)>, (i, h)| match a {
+                Some((_, best)) if best >= *h => a,
+                _ => Some((i, *h)),
+            },
+        )
+    else {
+        return false;
+    };
+    for i in imax..p.x.len() {
+        if p.h[i].is_nan() {
+            return true;
+        }
+        if p.h[i] < low_fraction * hmax {
+            return false;
+        }
+    }
+    true
+}

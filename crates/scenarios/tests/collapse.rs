@@ -116,3 +116,23 @@ fn bad_configs_name_the_field() {
     c.release = Release::Lift { speed: -1.0 };
     assert!(run_collapse(&m, &c, 1).unwrap_err().to_string().starts_with("release.speed"));
 }
+
+#[test]
+fn a_block_that_slid_ends_in_a_face_and_a_heap_does_not() {
+    let (c, r) = synthetic_heap(40.0);
+    let p = surface_profile(&c, &r, (0.0, 0.2), 2.5e-3, (0.0, 0.03), 3);
+    assert!(!ends_in_a_face(&p, 0.2, 0.13));
+    // A 60 mm block slid 20 mm forward: flat top, vertical front at 0.15 m.
+    let mut block = Vec::new();
+    let rad = 2.5e-3;
+    let mut x = 0.02 + rad;
+    while x < 0.15 {
+        for k in 0..6 {
+            block.push([x, 0.005 * k as f64 + rad, 0.06 - rad]);
+        }
+        x += 2.0 * rad;
+    }
+    let radii = vec![rad; block.len()];
+    let p = surface_profile(&block, &radii, (0.0, 0.2), 2.5e-3, (0.0, 0.03), 3);
+    assert!(ends_in_a_face(&p, 0.2, 0.13));
+}
