@@ -121,6 +121,9 @@ pub fn run(args: Calibrate) -> anyhow::Result<()> {
         report.verification.deviation_from_target_percent,
         cfg.target_angle_deg
     );
+    for f in &report.findings {
+        println!("  ! {f}");
+    }
     println!("report: {} ({} plots)", files.markdown.display(), files.plots.len());
     Ok(())
 }

@@ -69,6 +69,51 @@ pub struct Report {
     pub optimum: Optimum,
     /// Stage 5.
     pub verification: VerificationReport,
+    /// What a person must know about the result, plainly (empty when the
+    /// verification confirms the optimum).
+    pub findings: Vec<String>,
+}
+
+/// The plain-language verdict on a finished campaign.
+fn findings(
+    cfg: &CalibrationConfig,
+    runs: &[&RunRecord],
+    optimum: &Optimum,
+    v: &VerificationReport,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    let t = cfg.target_angle_deg;
+    let tolerance = (2.0 * v.std_dev_deg).max(0.05 * t);
+    let confirmed = (v.mean_deg - t).abs() <= tolerance;
+    if !confirmed {
+        out.push(format!(
+            "NOT CONFIRMED: the surface predicts {:.2}° at the optimum but the verification runs give {:.2}° ± {:.2}° \
+             ({:.1} % from the {t}° target); the optimum does not reproduce the measurement.",
+            optimum.predicted_deg, v.mean_deg, v.std_dev_deg, v.deviation_from_target_percent
+        ));
+    }
+    let measured: Vec<f64> =
+        runs.iter().filter(|r| !r.stands && r.angle_deg.is_finite()).map(|r| r.angle_deg).collect();
+    let standing = runs.iter().filter(|r| r.stands).count();
+    if let Some(top) = measured.iter().copied().reduce(f64::max) {
+        if top < t && standing > 0 {
+            out.push(format!(
+                "No run of the campaign formed a heap steeper than {top:.1}° ({} heaps, {standing} standing blocks): \
+                 with this contact model the collapse jumps from a heap of at most about {top:.0}° to a block that \
+                 stands, and the {t}° target lies in that jump. A smooth surface fitted across it can pass through \
+                 {t}°, the simulations do not. The model lacks an effect that makes steep cohesive heaps (issue 7's \
+                 diagnosis is built for this), or the quick fidelity cannot resolve them (docs/collapse-fidelity.md).",
+                measured.len()
+            ));
+        }
+    }
+    if confirmed && out.is_empty() {
+        return out;
+    }
+    if v.standing > 0 {
+        out.push(format!("{} of {} verification runs stood.", v.standing, v.runs.len()));
+    }
+    out
 }
 
 /// Name of a fidelity preset.
@@ -154,7 +199,14 @@ pub fn calibrate_with(
         deviation_from_target_percent: 100.0 * (mean - cfg.target_angle_deg).abs() / cfg.target_angle_deg,
         deviation_from_prediction_deg: mean - optimum.predicted_deg,
     };
+    let mut all: Vec<&RunRecord> = screening.rounds.iter().flat_map(|r| r.runs.iter()).collect();
+    all.extend(ascent.points.iter().map(|p| &p.run));
+    all.extend(surface.runs.iter());
+    all.extend(surface.abandoned_runs.iter());
+    all.extend(verification.runs.iter());
+    let findings = findings(cfg, &all, &optimum, &verification);
     Ok(Report {
+        findings,
         config: cfg.clone(),
         fidelity: fid,
         scenario,
@@ -165,4 +217,46 @@ pub fn calibrate_with(
         optimum,
         verification,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(angle: f64, stands: bool) -> RunRecord {
+        RunRecord {
+            label: "r".into(),
+            coded: vec![],
+            settings: BTreeMap::new(),
+            seed: 1,
+            key: String::new(),
+            angle_deg: if stands { 90.0 } else { angle },
+            stands,
+            scalars: BTreeMap::new(),
+        }
+    }
+
+    #[test]
+    fn a_target_inside_the_jump_from_heap_to_block_is_said_plainly() {
+        let cfg = CalibrationConfig::default();
+        let runs = [run(24.0, false), run(33.5, false), run(0.0, true), run(0.0, true)];
+        let refs: Vec<&RunRecord> = runs.iter().collect();
+        let opt = Optimum { settings: BTreeMap::new(), predicted_deg: 53.0, model: SoilModel::default() };
+        let v = VerificationReport {
+            runs: vec![run(24.3, false), run(20.0, false), run(28.0, false)],
+            mean_deg: 24.1,
+            std_dev_deg: 4.0,
+            standing: 0,
+            deviation_from_target_percent: 54.5,
+            deviation_from_prediction_deg: -28.9,
+        };
+        let f = findings(&cfg, &refs, &opt, &v);
+        assert!(f[0].starts_with("NOT CONFIRMED"), "{f:?}");
+        assert!(f[1].contains("steeper than 33.5°") && f[1].contains("jump"), "{f:?}");
+        // A confirmed optimum with steep heaps in the campaign says nothing.
+        let runs = [run(24.0, false), run(58.0, false), run(0.0, true)];
+        let refs: Vec<&RunRecord> = runs.iter().collect();
+        let v = VerificationReport { mean_deg: 52.0, std_dev_deg: 2.0, ..v };
+        assert!(findings(&cfg, &refs, &opt, &v).is_empty());
+    }
 }

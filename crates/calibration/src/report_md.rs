@@ -71,6 +71,9 @@ pub fn markdown_text(r: &Report) -> String {
         v.deviation_from_target_percent,
         r.optimum.predicted_deg
     );
+    for f in &r.findings {
+        let _ = writeln!(s, "> **{f}**\n");
+    }
     let _ = writeln!(s, "## Calibrated parameters\n\n| parameter | value |\n|---|---|");
     for (k, val) in &r.optimum.settings {
         let _ = writeln!(s, "| {k} | {} |", fmt(*val));

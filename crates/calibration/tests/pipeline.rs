@@ -141,3 +141,23 @@ fn job_files_run_by_a_scheduler_fill_the_same_cache() {
     assert!(stages >= 4, "screening, ascent, surface and verification each emitted jobs");
     assert_eq!(serde_json::to_string(&report).unwrap(), serde_json::to_string(&reference).unwrap());
 }
+
+/// The "not confirmed" finding follows the verification, whatever the
+/// surface predicted.
+#[test]
+fn an_unconfirmed_optimum_is_flagged() {
+    let steep = SyntheticAngle {
+        intercept: 5.0,
+        slopes: vec![(Parameter::SurfaceEnergy, 10.0)],
+        curvature: 120.0,
+        noise_sd: 4.0,
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let runner = Runner::new(Cache::open(dir.path()).unwrap(), 2, &Silent, None).unwrap();
+    let r = calibrate_with(&CalibrationConfig::default(), Scenario::Synthetic(steep), "synthetic", &runner)
+        .unwrap();
+    let v = &r.verification;
+    let tol = (2.0 * v.std_dev_deg).max(0.05 * 53.0);
+    let flagged = r.findings.iter().any(|f| f.starts_with("NOT CONFIRMED"));
+    assert_eq!(flagged, (v.mean_deg - 53.0).abs() > tol, "{:?}", r.findings);
+}
