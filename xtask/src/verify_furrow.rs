@@ -30,8 +30,8 @@ pub struct VerifyFurrow {
     /// Seeds (replicate runs).
     #[arg(long, default_value_t = 1)]
     seeds: usize,
-    /// Simulations run at a time.
-    #[arg(long, default_value_t = 1)]
+    /// Threads for the runs (one run uses them all; several seeds share them).
+    #[arg(long, default_value_t = 2)]
     jobs: usize,
     /// Run cache directory.
     #[arg(long, default_value = "target/run-cache")]

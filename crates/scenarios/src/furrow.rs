@@ -113,7 +113,7 @@ impl FurrowConfig {
     /// A preset.
     ///
     /// - `paper`: the 2000 × 600 × 400 mm bin, r = 2.5 mm, soil 150 mm deep
-    ///   (the paper's sampling depth) = 1.65 × 10⁶ particles; stations every
+    ///   (the paper's sampling depth) = 1.53 × 10⁶ particles; stations every
     ///   0.5 m. The paper's 4.5 × 10⁵ particles of that radius would fill
     ///   the bin only about 41 mm deep, less than its 90 mm furrow, so its
     ///   count cannot be kept.
