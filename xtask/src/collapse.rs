@@ -2,11 +2,10 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
 use clap::Args;
-use scenarios::{run_collapse, CollapseConfig, SoilModel};
+use scenarios::{run_collapse, CollapseConfig};
 
-use crate::fidelity::Level;
+use crate::fidelity::{load_model, Level};
 
 /// Arguments of `collapse`.
 #[derive(Args)]
@@ -23,13 +22,7 @@ pub struct Collapse {
 }
 
 pub fn run(args: Collapse) -> anyhow::Result<()> {
-    let model: SoilModel = match &args.model {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            serde_json::from_str(&text).with_context(|| format!("{}: not a soil model", p.display()))?
-        }
-        None => SoilModel::default(),
-    };
+    let model = load_model(args.model.as_deref())?;
     let f = args.fidelity.preset();
     let t0 = std::time::Instant::now();
     let mut obs = run_collapse(&model, &CollapseConfig::preset(f), args.seed)?;

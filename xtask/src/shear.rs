@@ -3,11 +3,10 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
 use clap::Args;
-use scenarios::{run_shear, ShearConfig, SoilModel};
+use scenarios::{run_shear, ShearConfig};
 
-use crate::fidelity::Level;
+use crate::fidelity::{load_model, Level};
 
 /// Arguments of `shear`.
 #[derive(Args)]
@@ -24,13 +23,7 @@ pub struct Shear {
 }
 
 pub fn run(args: Shear) -> anyhow::Result<()> {
-    let model: SoilModel = match &args.model {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            serde_json::from_str(&text).with_context(|| format!("{}: not a soil model", p.display()))?
-        }
-        None => SoilModel::default(),
-    };
+    let model = load_model(args.model.as_deref())?;
     let t0 = std::time::Instant::now();
     let mut obs = run_shear(&model, &ShearConfig::preset(args.fidelity.preset()), args.seed)?;
     obs.scalar("wall_clock_seconds", t0.elapsed().as_secs_f64(), "s");

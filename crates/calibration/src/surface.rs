@@ -243,18 +243,7 @@ fn fit_surface(
             method: "least squares (no run stood)".into(),
             formula: f.model.formula(),
             removed: red.removed,
-            terms: f
-                .model
-                .terms
-                .iter()
-                .enumerate()
-                .map(|(j, t)| TermEstimate {
-                    term: t.name(),
-                    coefficient: f.coefficients[j],
-                    std_error: f.std_errors[j],
-                    p_value: f.p_values[j],
-                })
-                .collect(),
+            terms: estimates(&f.model, &f.coefficients, &f.std_errors, &f.p_values),
             statistics: Some(fit_statistics(&f)),
             anova: Some(an),
             lr_tests: None,
@@ -271,18 +260,7 @@ fn fit_surface(
         method: format!("censored-normal likelihood ({censored} runs at 90° censored)"),
         formula: f.model.formula(),
         removed,
-        terms: f
-            .model
-            .terms
-            .iter()
-            .enumerate()
-            .map(|(j, t)| TermEstimate {
-                term: t.name(),
-                coefficient: f.coefficients[j],
-                std_error: f.std_errors[j],
-                p_value: f.p_values[j],
-            })
-            .collect(),
+        terms: estimates(&f.model, &f.coefficients, &f.std_errors, &f.p_values),
         anova: None,
         statistics: None,
         lr_tests: Some(tests),
@@ -291,6 +269,16 @@ fn fit_surface(
         biased_least_squares_anova: biased,
         predicted: x.iter().map(|p| f.predict(p)).collect(),
     })
+}
+
+/// One [`TermEstimate`] per term of `model`.
+fn estimates(model: &Model, b: &[f64], se: &[f64], p: &[f64]) -> Vec<TermEstimate> {
+    model
+        .terms
+        .iter()
+        .enumerate()
+        .map(|(j, t)| TermEstimate { term: t.name(), coefficient: b[j], std_error: se[j], p_value: p[j] })
+        .collect()
 }
 
 /// Predicts from a [`SurfaceFit`] at coded `x`.

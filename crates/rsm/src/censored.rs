@@ -27,6 +27,7 @@ use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
 use crate::error::RsmError;
 use crate::fit::{check_inputs, fit};
 use crate::model::Model;
+use crate::reduction::worst_removable;
 
 /// A censored-normal fit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -278,17 +279,8 @@ pub fn censored_backward_eliminate(
     loop {
         let f = censored_fit(&m, x, y, limit)?;
         let tests = lr_tests(&f)?;
-        let mut worst: Option<(usize, f64)> = None;
-        for (j, t) in m.terms.iter().enumerate() {
-            if t.is_intercept() || m.terms.iter().any(|o| o.contains(t)) {
-                continue;
-            }
-            let p = tests.iter().find(|r| r.term == t.name()).map(|r| r.p_value).unwrap_or(f64::NAN);
-            if p > alpha_out && worst.is_none_or(|(_, wp)| p > wp) {
-                worst = Some((j, p));
-            }
-        }
-        match worst {
+        let p_of = |name: &str| tests.iter().find(|r| r.term == name).map(|r| r.p_value).unwrap_or(f64::NAN);
+        match worst_removable(&m, p_of, alpha_out) {
             Some((j, p)) => {
                 removed.push((m.terms[j].name(), p));
                 m = m.without(j);

@@ -39,17 +39,7 @@ pub fn backward_eliminate(
             return Ok(Reduction { fit: f, removed });
         }
         let a = anova(&f)?;
-        let mut worst: Option<(usize, f64)> = None;
-        for (j, t) in m.terms.iter().enumerate() {
-            if t.is_intercept() || m.terms.iter().any(|o| o.contains(t)) {
-                continue;
-            }
-            let p = a.row(&t.name()).map(|r| r.p_value).unwrap_or(f64::NAN);
-            if p > alpha_out && worst.is_none_or(|(_, wp)| p > wp) {
-                worst = Some((j, p));
-            }
-        }
-        match worst {
+        match worst_removable(&m, |name| a.row(name).map(|r| r.p_value).unwrap_or(f64::NAN), alpha_out) {
             Some((j, p)) => {
                 removed.push((m.terms[j].name(), p));
                 m = m.without(j);
@@ -57,4 +47,20 @@ pub fn backward_eliminate(
             None => return Ok(Reduction { fit: f, removed }),
         }
     }
+}
+
+/// The term to remove next: among the terms no other term contains (and
+/// not the intercept), the one with the largest p value above `alpha_out`.
+pub(crate) fn worst_removable(m: &Model, p_of: impl Fn(&str) -> f64, alpha_out: f64) -> Option<(usize, f64)> {
+    let mut worst: Option<(usize, f64)> = None;
+    for (j, t) in m.terms.iter().enumerate() {
+        if t.is_intercept() || m.terms.iter().any(|o| o.contains(t)) {
+            continue;
+        }
+        let p = p_of(&t.name());
+        if p > alpha_out && worst.is_none_or(|(_, wp)| p > wp) {
+            worst = Some((j, p));
+        }
+    }
+    worst
 }

@@ -10,14 +10,14 @@
 //! its face is too steep to hold three stations of slope.
 
 use dem_contact::Vec3;
-use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
 use dem_engine::observe::SettleDetector;
 use dem_engine::walls::TriMesh;
-use dem_engine::{Domain, Region, SimConfig, Simulation, Wall, WallMotion};
+use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
+use crate::checks::{bad, fill_growing, radius_and_extents};
 use crate::observables::{Observables, Profile, Provenance};
-use crate::soil::{SoilModel, SOIL, WALL};
+use crate::soil::{SoilModel, WALL};
 use crate::surface::{ends_in_a_face, slope_angle, surface_profile};
 use crate::ScenarioError;
 
@@ -135,18 +135,15 @@ impl CollapseConfig {
 
     /// Checks the geometry; errors name the field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        let bad = |field: &str, reason: String| Err(ScenarioError::Config { field: field.into(), reason });
         let r = self.particle_radius;
-        if !(r.is_finite() && r > 0.0) {
-            return bad("particle_radius", format!("{r} must be > 0"));
-        }
-        for (name, v) in
-            [("box_length", self.box_length), ("box_width", self.box_width), ("box_height", self.box_height)]
-        {
-            if !(v.is_finite() && v > 2.0 * r) {
-                return bad(name, format!("{v} m must exceed a particle diameter {}", 2.0 * r));
-            }
-        }
+        radius_and_extents(
+            r,
+            &[
+                ("box_length", self.box_length),
+                ("box_width", self.box_width),
+                ("box_height", self.box_height),
+            ],
+        )?;
         if self.particles == 0 {
             return bad("particles", "must be > 0".into());
         }
@@ -222,25 +219,7 @@ pub fn run_collapse(
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
     let mut sim = Simulation::new(config, model.laws, model.table()?)?;
-    // Random sequential addition near 0.3 can jam in a thin slice for an
-    // unlucky seed: the region then grows by a quarter and the factory
-    // retries (deterministic, and only for the seeds that need it).
-    let mut region_height = fill_height;
-    let specs = loop {
-        let fill = RandomFill {
-            region: Region { min: [0.0, 0.0, 0.0], max: [l, w, region_height] },
-            sizes: SizeDistribution::Mono { radius: r },
-            material: SOIL,
-            target: FillTarget::Count(cfg.particles),
-            seed,
-            max_attempts: 200_000,
-        };
-        match fill.generate() {
-            Ok(s) => break s,
-            Err(_) if region_height < 2.0 * fill_height => region_height *= 1.25,
-            Err(e) => return Err(e.into()),
-        }
-    };
+    let specs = fill_growing([0.0; 3], [l, w], fill_height, r, cfg.particles, seed, 200_000)?;
     sim.add_particles(&specs)?;
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;

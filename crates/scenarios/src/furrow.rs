@@ -34,16 +34,16 @@
 //! time step follows the Rayleigh step of the larger particles.
 
 use dem_contact::Vec3;
-use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
 use dem_engine::observe::SettleDetector;
 use dem_engine::walls::TriMesh;
-use dem_engine::{Domain, Region, SimConfig, Simulation, Wall, WallMotion};
+use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
+use crate::checks::{bad, fill_growing, radius_and_extents};
 use crate::collapse::Fidelity;
 use crate::furrow_section::measure_section;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::soil::{SoilModel, SOIL, WALL};
+use crate::soil::{SoilModel, WALL};
 use crate::surface::surface_profile;
 use crate::ScenarioError;
 
@@ -203,18 +203,15 @@ impl FurrowConfig {
 
     /// Checks the geometry; errors name the field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        let bad = |field: &str, reason: String| Err(ScenarioError::Config { field: field.into(), reason });
         let r = self.particle_radius;
-        if !(r.is_finite() && r > 0.0) {
-            return bad("particle_radius", format!("{r} must be > 0"));
-        }
-        for (name, v) in
-            [("bin_length", self.bin_length), ("bin_width", self.bin_width), ("bin_height", self.bin_height)]
-        {
-            if !(v.is_finite() && v > 2.0 * r) {
-                return bad(name, format!("{v} m must exceed a particle diameter {}", 2.0 * r));
-            }
-        }
+        radius_and_extents(
+            r,
+            &[
+                ("bin_length", self.bin_length),
+                ("bin_width", self.bin_width),
+                ("bin_height", self.bin_height),
+            ],
+        )?;
         if !(self.coarse_graining.is_finite() && self.coarse_graining >= 1.0) {
             return bad("coarse_graining", format!("{} must be >= 1", self.coarse_graining));
         }
@@ -362,22 +359,15 @@ pub fn run_furrow(model: &SoilModel, cfg: &FurrowConfig, seed: u64) -> Result<Ob
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
     let mut sim = Simulation::new(config, cg.laws, cg.table()?)?;
-    let mut region_height = fill_height;
-    let specs = loop {
-        let fill = RandomFill {
-            region: Region { min: [cfg.soil_start, 0.0, 0.0], max: [l, w, region_height] },
-            sizes: SizeDistribution::Mono { radius: r },
-            material: SOIL,
-            target: FillTarget::Count(cfg.particles),
-            seed,
-            max_attempts: 50 * cfg.particles.max(4000),
-        };
-        match fill.generate() {
-            Ok(s) => break s,
-            Err(_) if region_height < 2.0 * fill_height => region_height *= 1.25,
-            Err(e) => return Err(e.into()),
-        }
-    };
+    let specs = fill_growing(
+        [cfg.soil_start, 0.0, 0.0],
+        [l, w],
+        fill_height,
+        r,
+        cfg.particles,
+        seed,
+        50 * cfg.particles.max(4000),
+    )?;
     sim.add_particles(&specs)?;
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("side-0", Vec3::zeros(), Vec3::y(), WALL))?;

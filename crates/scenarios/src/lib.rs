@@ -18,6 +18,7 @@
 //! ([`measure_section`], the paper's Fig. 10 and Eq. 8), and the
 //! Mohr-Coulomb fit of a shear test ([`fit_mohr_coulomb`]).
 
+mod checks;
 mod collapse;
 mod furrow;
 mod furrow_section;

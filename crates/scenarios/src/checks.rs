@@ -1,0 +1,58 @@
+//! Validation and set-up steps that several scenarios share.
+
+use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
+use dem_engine::{ParticleSpec, Region};
+
+use crate::soil::SOIL;
+use crate::ScenarioError;
+
+/// A config error naming `field`.
+pub(crate) fn bad<T>(field: &str, reason: String) -> Result<T, ScenarioError> {
+    Err(ScenarioError::Config { field: field.into(), reason })
+}
+
+/// The particle radius is positive and every named extent exceeds a
+/// particle diameter.
+pub(crate) fn radius_and_extents(r: f64, extents: &[(&str, f64)]) -> Result<(), ScenarioError> {
+    if !(r.is_finite() && r > 0.0) {
+        return bad("particle_radius", format!("{r} must be > 0"));
+    }
+    for (name, v) in extents {
+        if !(v.is_finite() && *v > 2.0 * r) {
+            return bad(name, format!("{v} m must exceed a particle diameter {}", 2.0 * r));
+        }
+    }
+    Ok(())
+}
+
+/// `count` soil particles of radius `r` by random sequential addition in
+/// the box from `min` to (`max_xy`, `height`). Addition near a packing of
+/// 0.3 can jam in a thin region for an unlucky seed: the region then grows
+/// by a quarter and the factory retries (deterministic, and only for the
+/// seeds that need it), up to twice the height.
+pub(crate) fn fill_growing(
+    min: [f64; 3],
+    max_xy: [f64; 2],
+    height: f64,
+    r: f64,
+    count: usize,
+    seed: u64,
+    max_attempts: usize,
+) -> Result<Vec<ParticleSpec>, ScenarioError> {
+    let mut h = height;
+    loop {
+        let fill = RandomFill {
+            region: Region { min, max: [max_xy[0], max_xy[1], h] },
+            sizes: SizeDistribution::Mono { radius: r },
+            material: SOIL,
+            target: FillTarget::Count(count),
+            seed,
+            max_attempts,
+        };
+        match fill.generate() {
+            Ok(s) => return Ok(s),
+            Err(_) if h < 2.0 * height => h *= 1.25,
+            Err(e) => return Err(e.into()),
+        }
+    }
+}
