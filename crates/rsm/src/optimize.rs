@@ -148,19 +148,12 @@ pub fn hit_target_with(
     starts: usize,
     min_separation: f64,
 ) -> Result<Vec<Solution>, RsmError> {
-    struct P<'a>(&'a dyn Fn(&[f64]) -> f64);
-    impl P<'_> {
-        fn predict(&self, x: &[f64]) -> f64 {
-            (self.0)(x)
-        }
-    }
-    let f = P(predict);
     if !(low <= target && target <= high) {
         return Err(RsmError::Mismatch(format!("target {target} outside [{low}, {high}]")));
     }
     let scale = (high - low).max(1e-12);
     let objective = |x: &[f64]| {
-        let e = (f.predict(x) - target) / scale;
+        let e = (predict(x) - target) / scale;
         e * e + 1e-6 * x.iter().map(|v| v * v).sum::<f64>()
     };
     let mut found: Vec<Solution> = Vec::new();
@@ -169,7 +162,7 @@ pub fn hit_target_with(
         let mut x = nelder_mead(&objective, &x0, 0.25, 400 * k);
         // Polish: Newton steps along the gradient of ŷ.
         for _ in 0..20 {
-            let y = f.predict(&x);
+            let y = predict(&x);
             let r = y - target;
             if r.abs() < 1e-10 * scale {
                 break;
@@ -180,7 +173,7 @@ pub fn hit_target_with(
                     let mut b = x.clone();
                     a[d] += 1e-6;
                     b[d] -= 1e-6;
-                    (f.predict(&a) - f.predict(&b)) / 2e-6
+                    (predict(&a) - predict(&b)) / 2e-6
                 })
                 .collect();
             let g2: f64 = g.iter().map(|v| v * v).sum();
@@ -191,7 +184,7 @@ pub fn hit_target_with(
                 x[d] = (x[d] - r * g[d] / g2).clamp(-1.0, 1.0);
             }
         }
-        let y = f.predict(&x);
+        let y = predict(&x);
         let d = target_desirability(y, low, target, high);
         if (y - target).abs() > 1e-6 * scale {
             continue;
