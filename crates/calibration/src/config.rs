@@ -8,6 +8,7 @@ use scenarios::SoilModel;
 use serde::{Deserialize, Serialize};
 
 use crate::error::CalibError;
+use crate::json_file::read_json;
 use crate::parameter::Parameter;
 
 /// One factor of the screening design.
@@ -246,13 +247,7 @@ impl CalibrationConfig {
     /// Reads and validates a config file; errors name the file and field.
     pub fn load(path: &Path) -> Result<Self, CalibError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CalibError::Io { path: file.clone(), reason: e.to_string() })?;
-        let cfg: Self = serde_json::from_str(&text).map_err(|e| CalibError::Config {
-            file: file.clone(),
-            field: "(parse)".into(),
-            reason: e.to_string(),
-        })?;
+        let cfg: Self = read_json(path)?;
         cfg.validate(&file)?;
         Ok(cfg)
     }

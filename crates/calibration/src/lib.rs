@@ -23,6 +23,7 @@ pub mod ascent;
 mod cache;
 mod config;
 mod error;
+mod json_file;
 mod parameter;
 mod pipeline;
 pub mod plots;

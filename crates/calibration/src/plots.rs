@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use crate::error::CalibError;
 use crate::pipeline::Report;
-use crate::surface::predict;
+use crate::surface::predictor;
 
 fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> CalibError + '_ {
     move |e| CalibError::Io { path: path.display().to_string(), reason: format!("plot: {e}") }
@@ -170,11 +170,12 @@ pub fn contours(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, CalibError>
                 .map_err(err(&path))?;
             c.configure_mesh().x_desc(fa.name.clone()).y_desc(fb.name.clone()).draw().map_err(err(&path))?;
             let n = 40;
+            let predict = predictor(&s.fit, k);
             let cell = |i: usize, j: usize| {
                 let mut x = opt.clone();
                 x[a] = -1.0 + 2.0 * (i as f64 + 0.5) / n as f64;
                 x[b] = -1.0 + 2.0 * (j as f64 + 0.5) / n as f64;
-                predict(&s.fit, k, &x)
+                predict(&x)
             };
             let to_a = |u: f64| fa.actual(u);
             let to_b = |u: f64| fb.actual(u);

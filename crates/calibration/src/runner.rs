@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::cache::{Cache, Lookup};
 use crate::error::CalibError;
+use crate::json_file::read_json;
 use crate::run_spec::RunSpec;
 
 /// What the user sees while a campaign runs. Every method has a default
@@ -175,14 +176,7 @@ fn write_jobs<'s>(
 /// Executes one job file into its cache (skipping it when cached already).
 /// Returns whether it was computed now.
 pub fn run_job(path: &Path) -> Result<bool, CalibError> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CalibError::Io { path: file.clone(), reason: e.to_string() })?;
-    let job: JobFile = serde_json::from_str(&text).map_err(|e| CalibError::Config {
-        file,
-        field: "(parse)".into(),
-        reason: e.to_string(),
-    })?;
+    let job: JobFile = read_json(path)?;
     let cache = Cache::open(&job.cache_dir)?;
     if let Lookup::Hit(_) = cache.get(&job.spec) {
         return Ok(false);

@@ -281,15 +281,17 @@ fn estimates(model: &Model, b: &[f64], se: &[f64], p: &[f64]) -> Vec<TermEstimat
         .collect()
 }
 
-/// Predicts from a [`SurfaceFit`] at coded `x`.
-pub fn predict(fit: &SurfaceFit, k: usize, x: &[f64]) -> f64 {
+/// The prediction of a [`SurfaceFit`] over `k` coded factors, built once
+/// (the formula parsed and the coefficients ordered) and then evaluated
+/// as often as a solve or a contour plot needs.
+pub fn predictor(fit: &SurfaceFit, k: usize) -> impl Fn(&[f64]) -> f64 {
     let model = Model::parse(&fit.formula, k).expect("our own formula parses");
     let b: Vec<f64> = model
         .terms
         .iter()
         .map(|t| fit.terms.iter().find(|e| e.term == t.name()).map(|e| e.coefficient).unwrap_or(0.0))
         .collect();
-    model.predict(&b, x)
+    move |x: &[f64]| model.predict(&b, x)
 }
 
 fn solve(
@@ -298,7 +300,7 @@ fn solve(
     fit: &SurfaceFit,
 ) -> Result<Vec<OptimumCandidate>, CalibError> {
     let k = factors.len();
-    let f = |x: &[f64]| predict(fit, k, x);
+    let f = predictor(fit, k);
     let sols = hit_target_with(&f, k, cfg.target_angle_deg, 0.0, 90.0, 24, 0.25)?;
     Ok(sols
         .into_iter()

@@ -21,6 +21,7 @@ use scenarios::{comprehensive_error, Fidelity, FurrowConfig, Observables, SoilMo
 use serde::{Deserialize, Serialize};
 
 use crate::error::CalibError;
+use crate::json_file::read_json;
 use crate::pipeline::fidelity_name;
 use crate::record::run_spec;
 use crate::run_spec::Scenario;
@@ -58,13 +59,7 @@ impl FurrowMeasurement {
     /// Reads and validates a file; errors name the file and field.
     pub fn load(path: &Path) -> Result<Self, CalibError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CalibError::Io { path: file.clone(), reason: e.to_string() })?;
-        let m: Self = serde_json::from_str(&text).map_err(|e| CalibError::Config {
-            file: file.clone(),
-            field: "(parse)".into(),
-            reason: e.to_string(),
-        })?;
+        let m: Self = read_json(path)?;
         m.validate(&file)?;
         Ok(m)
     }
@@ -105,13 +100,7 @@ impl FurrowMeasurement {
 /// or a bare [`SoilModel`] JSON.
 pub fn load_params(path: &Path) -> Result<SoilModel, CalibError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CalibError::Io { path: file.clone(), reason: e.to_string() })?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| CalibError::Config {
-        file: file.clone(),
-        field: "(parse)".into(),
-        reason: e.to_string(),
-    })?;
+    let v: serde_json::Value = read_json(path)?;
     let (field, model) = match v.get("optimum").and_then(|o| o.get("model")) {
         Some(m) => ("optimum.model", m.clone()),
         None => ("(soil model)", v),
