@@ -7,7 +7,9 @@ use scenarios::{Observables, SoilModel};
 use serde::{Deserialize, Serialize};
 
 use crate::config::FactorSpec;
+use crate::error::CalibError;
 use crate::run_spec::{RunSpec, Scenario};
+use crate::runner::Runner;
 
 /// A finished run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -75,4 +77,54 @@ pub fn settings_of(factors: &[FactorSpec], values: &[f64]) -> BTreeMap<String, f
 /// A run spec.
 pub fn run_spec(label: String, scenario: &Scenario, fidelity: &str, model: SoilModel, seed: u64) -> RunSpec {
     RunSpec { label, scenario: scenario.clone(), fidelity: fidelity.into(), model, seed }
+}
+
+/// Where a design's runs come from: one spec per coded run, the model
+/// `base` with the factors at their actual values, seeds `seed0 + i`.
+pub struct DesignRuns<'a> {
+    /// Label prefix ("screening r1"); runs are "prefix #i".
+    pub label: String,
+    /// The coded runs.
+    pub coded: &'a [Vec<f64>],
+    /// The factors of the columns.
+    pub factors: &'a [FactorSpec],
+    /// The model the factors are applied to.
+    pub base: &'a SoilModel,
+    /// Seed of the first run.
+    pub seed0: u64,
+}
+
+impl DesignRuns<'_> {
+    /// Runs the design through `runner` as `stage`; records in design order.
+    pub fn run(
+        &self,
+        scenario: &Scenario,
+        fidelity: &str,
+        runner: &Runner,
+        stage: &str,
+    ) -> Result<Vec<RunRecord>, CalibError> {
+        let values =
+            |c: &[f64]| -> Vec<f64> { self.factors.iter().zip(c).map(|(f, c)| f.actual(*c)).collect() };
+        let specs: Vec<RunSpec> = self
+            .coded
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                run_spec(
+                    format!("{} #{}", self.label, i + 1),
+                    scenario,
+                    fidelity,
+                    model_at(self.base, self.factors, &values(c)),
+                    self.seed0 + i as u64,
+                )
+            })
+            .collect();
+        let obs = runner.run(stage, &specs)?;
+        Ok(specs
+            .iter()
+            .zip(&obs)
+            .zip(self.coded)
+            .map(|((sp, o), c)| RunRecord::new(sp, c.clone(), settings_of(self.factors, &values(c)), o))
+            .collect())
+    }
 }

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{CalibrationConfig, FactorSpec};
 use crate::error::CalibError;
-use crate::record::{model_at, run_spec, settings_of, RunRecord};
+use crate::record::{DesignRuns, RunRecord};
 use crate::run_spec::Scenario;
 use crate::runner::Runner;
 
@@ -83,31 +83,14 @@ pub fn run_screening(
     let design = doe::plackett_burman(s.runs, factors.len())?.with_center_points(s.center_points);
     loop {
         let r = rounds.len() + 1;
-        let specs: Vec<_> = design
-            .runs
-            .iter()
-            .enumerate()
-            .map(|(i, coded)| {
-                let values: Vec<f64> = factors.iter().zip(coded).map(|(f, c)| f.actual(*c)).collect();
-                run_spec(
-                    format!("screening r{r} #{}", i + 1),
-                    scenario,
-                    fidelity,
-                    model_at(&cfg.base_model, &factors, &values),
-                    cfg.seed + i as u64,
-                )
-            })
-            .collect();
-        let obs = runner.run(&format!("screening round {r}"), &specs)?;
-        let runs: Vec<RunRecord> = specs
-            .iter()
-            .zip(&obs)
-            .zip(&design.runs)
-            .map(|((sp, o), coded)| {
-                let values: Vec<f64> = factors.iter().zip(coded).map(|(f, c)| f.actual(*c)).collect();
-                RunRecord::new(sp, coded.clone(), settings_of(&factors, &values), o)
-            })
-            .collect();
+        let runs = DesignRuns {
+            label: format!("screening r{r}"),
+            coded: &design.runs,
+            factors: &factors,
+            base: &cfg.base_model,
+            seed0: cfg.seed,
+        }
+        .run(scenario, fidelity, runner, &format!("screening round {r}"))?;
         let ok = measured(&runs, &mut notes);
         let censored = runs.iter().filter(|r| r.stands).count();
         let names: Vec<String> = factors.iter().map(|f| f.name.clone()).collect();

@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{CalibrationConfig, FactorSpec};
 use crate::error::CalibError;
-use crate::record::{model_at, run_spec, settings_of, RunRecord};
+use crate::record::{settings_of, DesignRuns, RunRecord};
 use crate::run_spec::Scenario;
 use crate::runner::Runner;
 use crate::screening::measured;
@@ -138,31 +138,14 @@ pub fn run_surface(
             );
             doe::central_composite(k, doe::CcdKind::FaceCentred, cfg.surface.center_points)?
         };
-        let specs: Vec<_> = design
-            .runs
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let v: Vec<f64> = factors.iter().zip(c).map(|(f, c)| f.actual(*c)).collect();
-                run_spec(
-                    format!("surface s{shrinks} #{}", i + 1),
-                    scenario,
-                    fidelity,
-                    model_at(&base, &factors, &v),
-                    cfg.seed + 200 + 100 * shrinks as u64 + i as u64,
-                )
-            })
-            .collect();
-        let obs = runner.run(&format!("response surface ({})", design.kind), &specs)?;
-        let runs: Vec<RunRecord> = specs
-            .iter()
-            .zip(&obs)
-            .zip(&design.runs)
-            .map(|((sp, o), c)| {
-                let v: Vec<f64> = factors.iter().zip(c).map(|(f, c)| f.actual(*c)).collect();
-                RunRecord::new(sp, c.clone(), settings_of(&factors, &v), o)
-            })
-            .collect();
+        let runs = DesignRuns {
+            label: format!("surface s{shrinks}"),
+            coded: &design.runs,
+            factors: &factors,
+            base: &base,
+            seed0: cfg.seed + 200 + 100 * shrinks as u64,
+        }
+        .run(scenario, fidelity, runner, &format!("response surface ({})", design.kind))?;
         let ok = measured(&runs, &mut notes);
         let censored = runs.iter().filter(|r| r.stands).count();
         let x: Vec<Vec<f64>> = ok.iter().map(|&i| design.runs[i].clone()).collect();

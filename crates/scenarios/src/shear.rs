@@ -37,6 +37,7 @@ use dem_engine::walls::{TriMesh, WallShape};
 use dem_engine::{Domain, Region, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
+use crate::checks::bad;
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
@@ -120,7 +121,6 @@ impl ShearConfig {
 
     /// Checks the set-up; errors name the field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        let bad = |field: &str, reason: String| Err(ScenarioError::Config { field: field.into(), reason });
         let r = self.particle_radius;
         if !(r.is_finite() && r > 0.0) {
             return bad("particle_radius", format!("{r} must be > 0"));
