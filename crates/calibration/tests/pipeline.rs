@@ -42,10 +42,16 @@ fn saturated_paper_levels_are_moved_and_the_optimum_hits_the_target_in_truth() {
     let dir = tempfile::tempdir().unwrap();
     let (r, _) = campaign(dir.path(), None).unwrap();
     let first = &r.screening.rounds[0];
-    assert!(first.censored as f64 > 0.25 * first.runs.len() as f64, "the paper's levels saturate");
+    let sc = &r.config.screening;
+    let limit = sc.max_censored_fraction;
+    assert!(first.censored as f64 > limit * first.runs.len() as f64, "the paper's levels saturate");
     assert!(r.screening.rounds.len() >= 2, "the region was moved");
     let last = r.screening.rounds.last().unwrap();
-    assert!(last.censored as f64 <= 0.25 * last.runs.len() as f64 || r.screening.rounds.len() == 4);
+    // The rule: moved until no longer saturated, or the moves ran out.
+    assert!(
+        last.censored as f64 <= limit * last.runs.len() as f64
+            || r.screening.rounds.len() == sc.max_contractions + 1
+    );
     assert!(r.screening.selected.iter().any(|n| n.starts_with("D ")), "surface energy selected");
     assert!(r.screening.selected.iter().all(|n| !n.contains("dummy")));
     // The surface hits 53° at the optimum, and so does the truth there.
