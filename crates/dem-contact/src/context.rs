@@ -22,6 +22,9 @@ pub type Vec3 = Vector3<f64>;
 /// Bit of [`ContactHistory::flags`]: the JKR neck exists (formed at δ = 0 on
 /// approach, kept until δ < δ_c on separation).
 pub const FLAG_JKR_BONDED: u32 = 1;
+/// Bit of [`ContactHistory::flags`]: a liquid bridge exists (formed at
+/// contact, kept until the gap exceeds its rupture distance).
+pub const FLAG_BRIDGE: u32 = 2;
 /// First bit free for effects written outside this crate; bits below it are
 /// reserved for this crate's laws.
 pub const FLAG_USER_FIRST: u32 = 1 << 8;
@@ -40,7 +43,11 @@ pub struct ContactHistory {
     /// Contact radius a (m) at the previous step, for rescaling the
     /// tangential spring when the contact unloads.
     pub contact_radius: f64,
-    /// Bit flags ([`FLAG_JKR_BONDED`], user bits from [`FLAG_USER_FIRST`]).
+    /// Largest overlap (m) reached since the contact formed (plastic
+    /// unloading, see [`crate::PlasticUnloading`]).
+    pub max_overlap: f64,
+    /// Bit flags ([`FLAG_JKR_BONDED`], [`FLAG_BRIDGE`], user bits from
+    /// [`FLAG_USER_FIRST`]).
     pub flags: u32,
 }
 

@@ -30,6 +30,7 @@
 //! reproduce relied on it (Hertz-Mindlin no slip, JKR, constant-torque
 //! rolling) and cite their source where EDEM is silent.
 
+mod capillary;
 mod constants;
 mod context;
 mod error;
@@ -40,14 +41,16 @@ mod material;
 mod mindlin;
 pub mod mixing;
 mod pair;
+mod plastic;
 pub mod rolling;
 mod standard;
 mod timestep;
 
+pub use capillary::CapillaryBridge;
 pub use constants::{damping_factor, PairConstants};
 pub use context::{
-    ContactContext, ContactForces, ContactGeometry, ContactHistory, ContactKinematics, Vec3, FLAG_JKR_BONDED,
-    FLAG_USER_FIRST,
+    ContactContext, ContactForces, ContactGeometry, ContactHistory, ContactKinematics, Vec3, FLAG_BRIDGE,
+    FLAG_JKR_BONDED, FLAG_USER_FIRST,
 };
 pub use error::ContactError;
 pub use hertz::HertzNormal;
@@ -57,6 +60,7 @@ pub use material::Material;
 pub use mindlin::MindlinTangential;
 pub use mixing::Partner;
 pub use pair::PairCoefficients;
+pub use plastic::PlasticUnloading;
 pub use rolling::{EpsdParams, EpsdStiffness, RollingResistance};
 pub use standard::HertzMindlinJkr;
 pub use timestep::{rayleigh_time_step, stable_time_step, DEFAULT_RAYLEIGH_FRACTION};

@@ -2,19 +2,22 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::capillary::CapillaryBridge;
 use crate::constants::PairConstants;
 use crate::context::ContactContext;
 use crate::hertz::HertzNormal;
 use crate::jkr::Jkr;
 use crate::law::ContactLaw;
 use crate::mindlin::MindlinTangential;
+use crate::plastic::PlasticUnloading;
 use crate::rolling::RollingResistance;
 
 /// EDEM's "Hertz-Mindlin with JKR Cohesion" plus a rolling model, as one
 /// serde-configurable law.
 ///
-/// It evaluates `(HertzNormal, Jkr, MindlinTangential, RollingResistance)`
-/// in that order. Cohesion is off for a material pair whose surface energy
+/// It evaluates `(HertzNormal, Jkr, PlasticUnloading, CapillaryBridge,
+/// MindlinTangential, RollingResistance)` in that order; plasticity and the
+/// liquid bridge are off by default and cost one branch each when off. Cohesion is off for a material pair whose surface energy
 /// is zero. Downstream crates extend it by stacking:
 /// `(HertzMindlinJkr, MyEffect)` is itself a [`ContactLaw`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -24,18 +27,24 @@ pub struct HertzMindlinJkr {
     pub jkr: Jkr,
     /// Rolling resistance. Default: EDEM's constant directional torque.
     pub rolling: RollingResistance,
+    /// Plastic unloading of the normal force. Default: off (λ_p = 0).
+    pub plastic: PlasticUnloading,
+    /// Capillary liquid bridge. Default: off (no liquid).
+    pub capillary: CapillaryBridge,
 }
 
 impl HertzMindlinJkr {
     /// Checks the model's own parameters.
     pub fn validate(&self) -> Result<(), crate::ContactError> {
-        self.rolling.validate()
+        self.rolling.validate()?;
+        self.plastic.validate()?;
+        self.capillary.validate()
     }
 }
 
 impl ContactLaw for HertzMindlinJkr {
     fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
-        self.jkr.max_gap(pair, r_eff)
+        self.jkr.max_gap(pair, r_eff).max(self.capillary.max_gap(pair, r_eff))
     }
 
     // Always inlined: it is the body of the engine's contact loop, and a
@@ -44,6 +53,8 @@ impl ContactLaw for HertzMindlinJkr {
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         HertzNormal.evaluate(ctx);
         self.jkr.evaluate(ctx);
+        self.plastic.evaluate(ctx);
+        self.capillary.evaluate(ctx);
         MindlinTangential.evaluate(ctx);
         self.rolling.evaluate(ctx);
     }

@@ -62,6 +62,7 @@ fn pair_kernel<L: ContactLaw>(
         // history to forget (saves dirtying a cache line per pair).
         if h.flags != 0
             || h.contact_radius != 0.0
+            || h.max_overlap != 0.0
             || h.tangential != Vec3::zeros()
             || h.rolling != Vec3::zeros()
         {

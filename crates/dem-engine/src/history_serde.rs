@@ -5,14 +5,14 @@ use dem_contact::{ContactHistory, Vec3};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 #[derive(Serialize, Deserialize)]
-struct H(Vec3, Vec3, f64, u32);
+struct H(Vec3, Vec3, f64, u32, f64);
 
 fn to(h: &ContactHistory) -> H {
-    H(h.tangential, h.rolling, h.contact_radius, h.flags)
+    H(h.tangential, h.rolling, h.contact_radius, h.flags, h.max_overlap)
 }
 
 fn from(h: H) -> ContactHistory {
-    ContactHistory { tangential: h.0, rolling: h.1, contact_radius: h.2, flags: h.3 }
+    ContactHistory { tangential: h.0, rolling: h.1, contact_radius: h.2, flags: h.3, max_overlap: h.4 }
 }
 
 /// Serialises one history.
