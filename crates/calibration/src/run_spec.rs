@@ -1,7 +1,10 @@
 //! One simulation as data: scenario, config, model, seed. Its content hash
 //! is the cache key; serialized, it is a job file.
 
-use scenarios::{run_collapse, run_furrow, CollapseConfig, FurrowConfig, Observables, Provenance, SoilModel};
+use scenarios::{
+    run_collapse, run_furrow, run_shear, CollapseConfig, FurrowConfig, Observables, Provenance, ShearConfig,
+    SoilModel,
+};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -10,7 +13,7 @@ use crate::parameter::Parameter;
 
 /// Bumped whenever a change to the engine or scenarios changes results, so
 /// that old cache entries are not reused.
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r5");
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r6");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -20,6 +23,8 @@ pub enum Scenario {
     Collapse(CollapseConfig),
     /// The soil-bin furrow.
     Furrow(FurrowConfig),
+    /// The direct shear test.
+    Shear(ShearConfig),
     /// A closed-form angle of repose (see [`SyntheticAngle`]): tests the
     /// pipeline's statistics and bookkeeping in milliseconds.
     Synthetic(SyntheticAngle),
@@ -103,6 +108,7 @@ impl RunSpec {
         let mut obs = match &self.scenario {
             Scenario::Collapse(c) => run_collapse(&self.model, c, self.seed).map_err(wrap)?,
             Scenario::Furrow(c) => run_furrow(&self.model, c, self.seed).map_err(wrap)?,
+            Scenario::Shear(c) => run_shear(&self.model, c, self.seed).map_err(wrap)?,
             Scenario::Synthetic(a) => a.run(&self.model, self.seed),
         };
         obs.provenance.fidelity = self.fidelity.clone();

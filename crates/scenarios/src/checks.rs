@@ -25,6 +25,16 @@ pub(crate) fn radius_and_extents(r: f64, extents: &[(&str, f64)]) -> Result<(), 
     Ok(())
 }
 
+/// The size distribution of soil of mean radius `r` with relative
+/// half-width `spread` (mono-sized when 0, else uniform in r(1 ± spread)).
+pub(crate) fn soil_sizes(r: f64, spread: f64) -> SizeDistribution {
+    if spread > 0.0 {
+        SizeDistribution::Uniform { min: r * (1.0 - spread), max: r * (1.0 + spread) }
+    } else {
+        SizeDistribution::Mono { radius: r }
+    }
+}
+
 /// `count` soil particles of radius `r` by random sequential addition in
 /// the box from `min` to (`max_xy`, `height`). Addition near a packing of
 /// 0.3 can jam in a thin region for an unlucky seed: the region then grows
@@ -35,6 +45,7 @@ pub(crate) fn fill_growing(
     max_xy: [f64; 2],
     height: f64,
     r: f64,
+    spread: f64,
     count: usize,
     seed: u64,
     max_attempts: usize,
@@ -43,7 +54,7 @@ pub(crate) fn fill_growing(
     loop {
         let fill = RandomFill {
             region: Region { min, max: [max_xy[0], max_xy[1], h] },
-            sizes: SizeDistribution::Mono { radius: r },
+            sizes: soil_sizes(r, spread),
             material: SOIL,
             target: FillTarget::Count(count),
             seed,

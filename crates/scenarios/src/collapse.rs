@@ -219,7 +219,8 @@ pub fn run_collapse(
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
     let mut sim = Simulation::new(config, model.laws, model.table()?)?;
-    let specs = fill_growing([0.0; 3], [l, w], fill_height, r, cfg.particles, seed, 200_000)?;
+    let specs =
+        fill_growing([0.0; 3], [l, w], fill_height, r, model.radius_spread, cfg.particles, seed, 200_000)?;
     sim.add_particles(&specs)?;
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;

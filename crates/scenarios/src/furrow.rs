@@ -349,6 +349,8 @@ pub fn run_furrow(model: &SoilModel, cfg: &FurrowConfig, seed: u64) -> Result<Ob
     let mut cg = model.clone();
     cg.soil_soil.surface_energy *= cfg.coarse_graining;
     cg.soil_wall.surface_energy *= cfg.coarse_graining;
+    // A bridge's force is ∝ R·σ like JKR's ∝ R·γ: the same scaling rule.
+    cg.laws.capillary.surface_tension *= cfg.coarse_graining;
     let soil_len = l - cfg.soil_start;
     let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let fill_height = (cfg.particles as f64 * v / (0.3 * soil_len * w)).max(h);
@@ -364,6 +366,7 @@ pub fn run_furrow(model: &SoilModel, cfg: &FurrowConfig, seed: u64) -> Result<Ob
         [l, w],
         fill_height,
         r,
+        cg.radius_spread,
         cfg.particles,
         seed,
         50 * cfg.particles.max(4000),

@@ -31,13 +31,13 @@
 //! shear-band thickness taken as ten diameters (quasi-static below 10⁻³).
 
 use dem_contact::Vec3;
-use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
+use dem_engine::insertion::{FillTarget, RandomFill};
 use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::walls::{TriMesh, WallShape};
 use dem_engine::{Domain, Region, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::bad;
+use crate::checks::{bad, soil_sizes};
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
@@ -218,7 +218,7 @@ fn shear_one(model: &SoilModel, cfg: &ShearConfig, target: f64, seed: u64) -> Re
     let mut sim = Simulation::new(config, model.laws, model.table()?)?;
     let fill = RandomFill {
         region: Region { min: [-rad, -rad, 0.0], max: [rad, rad, fill_h] },
-        sizes: SizeDistribution::Mono { radius: r },
+        sizes: soil_sizes(r, model.radius_spread),
         material: SOIL,
         target: FillTarget::Count(in_box),
         seed,

@@ -24,8 +24,13 @@ pub struct SoilModel {
     /// Soil-wall coefficients. Default: e = 0.3, μ_s = 0.3, μ_r = 0.2, no
     /// cohesion (the paper does not give them).
     pub soil_wall: PairCoefficients,
-    /// Contact laws. Default: Hertz-Mindlin + JKR + constant-torque rolling.
+    /// Contact laws. Default: Hertz-Mindlin + JKR + constant-torque rolling
+    /// (plastic unloading and the capillary bridge off).
     pub laws: HertzMindlinJkr,
+    /// Particle size polydispersity: radii uniform in r(1 ± spread) around
+    /// the scenario's particle radius, in [0, 0.5]. Default: 0 (mono-sized,
+    /// as in the paper).
+    pub radius_spread: f64,
 }
 
 impl Default for SoilModel {
@@ -46,6 +51,7 @@ impl Default for SoilModel {
                 surface_energy: 0.0,
             },
             laws: HertzMindlinJkr::default(),
+            radius_spread: 0.0,
         }
     }
 }
@@ -56,6 +62,12 @@ impl SoilModel {
         self.soil.validate()?;
         self.wall.validate()?;
         self.laws.validate()?;
+        if !(0.0..=0.5).contains(&self.radius_spread) {
+            return Err(EngineError::InvalidConfig {
+                field: "radius_spread".into(),
+                reason: format!("{} must be in [0, 0.5]", self.radius_spread),
+            });
+        }
         let mut t = MaterialTable::single(self.soil, self.soil_soil);
         t.add(self.wall);
         t.set_pair(SOIL, WALL, self.soil_wall);
