@@ -8,7 +8,7 @@ use serde::de::DeserializeOwned;
 use crate::error::CalibError;
 
 /// Reads and parses `path` as `T`.
-pub(crate) fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T, CalibError> {
+pub fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T, CalibError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CalibError::Io { path: file.clone(), reason: e.to_string() })?;

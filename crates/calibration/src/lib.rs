@@ -24,6 +24,7 @@ mod cache;
 mod config;
 mod error;
 mod json_file;
+pub use json_file::read_json;
 mod parameter;
 mod pipeline;
 pub mod plots;
@@ -42,7 +43,7 @@ pub use parameter::Parameter;
 pub use pipeline::{calibrate, calibrate_with, fidelity_name, Optimum, Report, VerificationReport};
 pub use record::RunRecord;
 pub use report_md::{write_furrow_report, write_report, ReportFiles};
-pub use run_spec::{RunSpec, Scenario, SyntheticAngle, RESULTS_VERSION};
+pub use run_spec::{RunSpec, Scenario, SyntheticAngle, UserEffectValue, RESULTS_VERSION};
 pub use runner::{run_job, JobFile, Progress, RunStats, Runner, Silent};
 pub use verify_furrow::{
     load_params, verify_furrow, FurrowMeasurement, FurrowReport, MeasuredStation, StationComparison,

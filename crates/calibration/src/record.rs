@@ -76,7 +76,14 @@ pub fn settings_of(factors: &[FactorSpec], values: &[f64]) -> BTreeMap<String, f
 
 /// A run spec.
 pub fn run_spec(label: String, scenario: &Scenario, fidelity: &str, model: SoilModel, seed: u64) -> RunSpec {
-    RunSpec { label, scenario: scenario.clone(), fidelity: fidelity.into(), model, seed }
+    RunSpec {
+        label,
+        scenario: scenario.clone(),
+        fidelity: fidelity.into(),
+        model,
+        seed,
+        user_effects: Vec::new(),
+    }
 }
 
 /// Where a design's runs come from: one spec per coded run, the model

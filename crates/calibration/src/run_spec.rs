@@ -1,9 +1,10 @@
 //! One simulation as data: scenario, config, model, seed. Its content hash
 //! is the cache key; serialized, it is a job file.
 
+use dem_contact::ContactLaw;
 use scenarios::{
-    run_collapse, run_furrow, run_shear, CollapseConfig, FurrowConfig, Observables, Provenance, ShearConfig,
-    SoilModel,
+    run_collapse_with, run_furrow_with, run_shear_with, CollapseConfig, FurrowConfig, Observables,
+    Provenance, ShearConfig, SoilModel,
 };
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -86,29 +87,59 @@ pub struct RunSpec {
     pub model: SoilModel,
     /// The particle factory seed.
     pub seed: u64,
+    /// Contact effects from outside the workspace, by registered name and
+    /// parameter value (stacked after the model's laws). Default: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub user_effects: Vec<UserEffectValue>,
+}
+
+/// A user effect in a run: its registered name and its parameter value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UserEffectValue {
+    /// Registered name.
+    pub name: String,
+    /// Parameter value.
+    pub value: f64,
 }
 
 impl RunSpec {
     /// Content hash of everything that determines the result (the label
     /// excluded), with [`RESULTS_VERSION`], as 64 hex digits.
     pub fn key(&self) -> String {
-        let body = serde_json::json!({
+        let mut body = serde_json::json!({
             "version": RESULTS_VERSION,
             "scenario": self.scenario,
             "fidelity": self.fidelity,
             "model": self.model,
             "seed": self.seed,
         });
+        if !self.user_effects.is_empty() {
+            body["user_effects"] = serde_json::json!(self.user_effects);
+        }
         hex(&Sha256::digest(body.to_string().as_bytes()))
     }
 
-    /// Runs it.
+    /// Runs it (a run with user effects needs their laws: see
+    /// [`RunSpec::execute_with`]).
     pub fn execute(&self) -> Result<Observables, CalibError> {
+        if let Some(u) = self.user_effects.first() {
+            return Err(CalibError::Stuck(format!(
+                "run {}: user effect \"{}\" needs its law; this command cannot run user effects",
+                self.label, u.name
+            )));
+        }
+        self.execute_with(&[])
+    }
+
+    /// Runs it with `extra` laws (the user effects' laws, in the order of
+    /// `user_effects`) stacked after the model's.
+    pub fn execute_with(&self, extra: &[&dyn ContactLaw]) -> Result<Observables, CalibError> {
         let wrap = |source| CalibError::Run { label: self.label.clone(), source };
         let mut obs = match &self.scenario {
-            Scenario::Collapse(c) => run_collapse(&self.model, c, self.seed).map_err(wrap)?,
-            Scenario::Furrow(c) => run_furrow(&self.model, c, self.seed).map_err(wrap)?,
-            Scenario::Shear(c) => run_shear(&self.model, c, self.seed).map_err(wrap)?,
+            Scenario::Collapse(c) => run_collapse_with(&self.model, extra, c, self.seed).map_err(wrap)?,
+            Scenario::Furrow(c) => run_furrow_with(&self.model, extra, c, self.seed).map_err(wrap)?,
+            Scenario::Shear(c) => run_shear_with(&self.model, extra, c, self.seed).map_err(wrap)?,
             Scenario::Synthetic(a) => a.run(&self.model, self.seed),
         };
         obs.provenance.fidelity = self.fidelity.clone();

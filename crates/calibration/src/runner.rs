@@ -105,6 +105,17 @@ impl<'a> Runner<'a> {
 
     /// Runs a batch; results in the order of `specs`.
     pub fn run(&self, stage: &str, specs: &[RunSpec]) -> Result<Vec<Observables>, CalibError> {
+        self.run_with(stage, specs, &RunSpec::execute)
+    }
+
+    /// [`Runner::run`] with `execute` running a missing spec (a caller
+    /// that supplies user effects' laws).
+    pub fn run_with(
+        &self,
+        stage: &str,
+        specs: &[RunSpec],
+        execute: &(dyn Fn(&RunSpec) -> Result<Observables, CalibError> + Sync),
+    ) -> Result<Vec<Observables>, CalibError> {
         self.progress.stage(stage, specs.len());
         let mut found: Vec<Option<Observables>> = Vec::with_capacity(specs.len());
         for s in specs {
@@ -140,7 +151,7 @@ impl<'a> Runner<'a> {
             missing
                 .par_iter()
                 .map(|&i| {
-                    let obs = specs[i].execute()?;
+                    let obs = execute(&specs[i])?;
                     self.cache.put(&specs[i], &obs)?;
                     self.computed.fetch_add(1, Ordering::Relaxed);
                     self.progress.run_finished(false);

@@ -68,6 +68,21 @@ impl<L: ContactLaw + ?Sized> ContactLaw for &L {
     }
 }
 
+/// A slice of laws is a stack decided at run time (a user's effects chosen
+/// by name, `&[&dyn ContactLaw]`): each is evaluated in order. It costs a
+/// virtual call per law and contact, so the built-in stack stays a tuple.
+impl<L: ContactLaw> ContactLaw for [L] {
+    fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
+        self.iter().map(|l| l.max_gap(pair, r_eff)).fold(0.0, f64::max)
+    }
+    #[inline]
+    fn evaluate(&self, ctx: &mut ContactContext<'_>) {
+        for l in self {
+            l.evaluate(ctx);
+        }
+    }
+}
+
 /// Evaluates `law` for one pair and returns the forces it produced.
 ///
 /// The engine's contact loop and the tests both go through this function,

@@ -9,7 +9,7 @@
 //! or it ends in a vertical face (a block that slid without slumping), or
 //! its face is too steep to hold three stations of slope.
 
-use dem_contact::Vec3;
+use dem_contact::{ContactLaw, Vec3};
 use dem_engine::observe::SettleDetector;
 use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
@@ -205,6 +205,17 @@ pub fn run_collapse(
     cfg: &CollapseConfig,
     seed: u64,
 ) -> Result<Observables, ScenarioError> {
+    run_collapse_with(model, (), cfg, seed)
+}
+
+/// [`run_collapse`] with a further contact law stacked after the model's
+/// own (a user's effect; `()` for none).
+pub fn run_collapse_with<X: ContactLaw + Copy>(
+    model: &SoilModel,
+    extra: X,
+    cfg: &CollapseConfig,
+    seed: u64,
+) -> Result<Observables, ScenarioError> {
     cfg.validate()?;
     let (l, w, h, r) = (cfg.box_length, cfg.box_width, cfg.box_height, cfg.particle_radius);
     // The factory fills a taller region at a packing a random sequential
@@ -218,7 +229,7 @@ pub fn run_collapse(
         periodic: [false, cfg.periodic_width, false],
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
-    let mut sim = Simulation::new(config, model.laws, model.table()?)?;
+    let mut sim = Simulation::new(config, (model.laws, extra), model.table()?)?;
     let specs =
         fill_growing([0.0; 3], [l, w], fill_height, r, model.radius_spread, cfg.particles, seed, 200_000)?;
     sim.add_particles(&specs)?;

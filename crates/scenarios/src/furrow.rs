@@ -33,7 +33,7 @@
 //! ∝ γR/R²) of the bulk unchanged (Thakur, Ooi and Ahmadian 2016); the
 //! time step follows the Rayleigh step of the larger particles.
 
-use dem_contact::Vec3;
+use dem_contact::{ContactLaw, Vec3};
 use dem_engine::observe::SettleDetector;
 use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
@@ -343,6 +343,17 @@ pub fn opener_mesh(o: &OpenerConfig, x_tip: f64, y_mid: f64, bottom: f64) -> Res
 
 /// Runs the furrow and measures it.
 pub fn run_furrow(model: &SoilModel, cfg: &FurrowConfig, seed: u64) -> Result<Observables, ScenarioError> {
+    run_furrow_with(model, (), cfg, seed)
+}
+
+/// [`run_furrow`] with a further contact law stacked after the model's own
+/// (a user's effect; `()` for none).
+pub fn run_furrow_with<X: ContactLaw + Copy>(
+    model: &SoilModel,
+    extra: X,
+    cfg: &FurrowConfig,
+    seed: u64,
+) -> Result<Observables, ScenarioError> {
     cfg.validate()?;
     let (l, w, h, r) = (cfg.bin_length, cfg.bin_width, cfg.bin_height, cfg.particle_radius);
     let o = &cfg.opener;
@@ -360,7 +371,7 @@ pub fn run_furrow(model: &SoilModel, cfg: &FurrowConfig, seed: u64) -> Result<Ob
         periodic: [false; 3],
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
-    let mut sim = Simulation::new(config, cg.laws, cg.table()?)?;
+    let mut sim = Simulation::new(config, (cg.laws, extra), cg.table()?)?;
     let specs = fill_growing(
         [cfg.soil_start, 0.0, 0.0],
         [l, w],

@@ -28,12 +28,12 @@ mod shear;
 mod soil;
 mod surface;
 
-pub use collapse::{run_collapse, CollapseConfig, Fidelity, Release};
-pub use furrow::{opener_mesh, run_furrow, FurrowConfig, OpenerConfig};
+pub use collapse::{run_collapse, run_collapse_with, CollapseConfig, Fidelity, Release};
+pub use furrow::{opener_mesh, run_furrow, run_furrow_with, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
 pub use observables::{Observables, Profile, Provenance, Scalar};
-pub use shear::{overlap_area, run_shear, ShearConfig};
+pub use shear::{overlap_area, run_shear, run_shear_with, ShearConfig};
 pub use soil::{SoilModel, SOIL, WALL};
 pub use surface::{ends_in_a_face, slope_angle, surface_profile, SurfaceProfile};
 

@@ -30,7 +30,7 @@
 //! number `I = γ̇ d √(ρ/σ)` with the
 //! shear-band thickness taken as ten diameters (quasi-static below 10⁻³).
 
-use dem_contact::Vec3;
+use dem_contact::{ContactLaw, Vec3};
 use dem_engine::insertion::{FillTarget, RandomFill};
 use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::walls::{TriMesh, WallShape};
@@ -200,7 +200,13 @@ struct Stage {
     stress_error: f64,
 }
 
-fn shear_one(model: &SoilModel, cfg: &ShearConfig, target: f64, seed: u64) -> Result<Stage, ScenarioError> {
+fn shear_one<X: ContactLaw + Copy>(
+    model: &SoilModel,
+    extra: X,
+    cfg: &ShearConfig,
+    target: f64,
+    seed: u64,
+) -> Result<Stage, ScenarioError> {
     let (rad, h, r) = (0.5 * cfg.diameter, cfg.height, cfg.particle_radius);
     let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     // Fill a square prism around the cylinder at a packing of 0.3 and keep
@@ -215,7 +221,7 @@ fn shear_one(model: &SoilModel, cfg: &ShearConfig, target: f64, seed: u64) -> Re
         periodic: [false; 3],
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
-    let mut sim = Simulation::new(config, model.laws, model.table()?)?;
+    let mut sim = Simulation::new(config, (model.laws, extra), model.table()?)?;
     let fill = RandomFill {
         region: Region { min: [-rad, -rad, 0.0], max: [rad, rad, fill_h] },
         sizes: soil_sizes(r, model.radius_spread),
@@ -309,10 +315,21 @@ fn set_lid<L: dem_contact::ContactLaw>(sim: &mut Simulation<L>, lid: usize, z: f
 
 /// Runs the shear test at every normal stress and fits Mohr-Coulomb.
 pub fn run_shear(model: &SoilModel, cfg: &ShearConfig, seed: u64) -> Result<Observables, ScenarioError> {
+    run_shear_with(model, (), cfg, seed)
+}
+
+/// [`run_shear`] with a further contact law stacked after the model's own
+/// (a user's effect; `()` for none).
+pub fn run_shear_with<X: ContactLaw + Copy>(
+    model: &SoilModel,
+    extra: X,
+    cfg: &ShearConfig,
+    seed: u64,
+) -> Result<Observables, ScenarioError> {
     cfg.validate()?;
     let mut stages = Vec::new();
     for &s in &cfg.normal_stresses {
-        stages.push(shear_one(model, cfg, s, seed)?);
+        stages.push(shear_one(model, extra, cfg, s, seed)?);
     }
     let pts: Vec<(f64, f64)> = stages.iter().map(|s| (s.normal, s.peak)).collect();
     let mc = fit_mohr_coulomb(&pts);

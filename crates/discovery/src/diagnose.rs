@@ -1,0 +1,353 @@
+//! Which physical effect does the model lack? A score (Lagrange
+//! multiplier) test per candidate effect, at the fitted model.
+//!
+//! For candidate c with parameter φ (off at 0), the sensitivity of every
+//! whitened observation to φ is a finite difference from 0 to the
+//! candidate's probe value: s = (ŷ(φ = probe) − ŷ(0))/(σ·probe), with the
+//! same seeds as the fit. The part of s that the already-free parameters
+//! can produce is projected out, s⊥ = (I − J J⁺) s, because a refit would
+//! absorb it. Under the null hypothesis (the model is right and the
+//! residuals z are noise of unit variance), T = −s⊥ᵀz/‖s⊥‖ is standard
+//! normal; a positive T means switching the effect on (φ > 0) lowers the
+//! misfit. The one-sided p value is 1 − Φ(T) (two-sided for a parameter
+//! that may be negative, the wall-friction offset), the misfit predicted
+//! after adding the effect is χ² − T², and φ̂ = T/‖s⊥‖ estimates its size.
+//! Several candidates are tested at once, so detection is decided by
+//! Holm's step-down correction at the family-wise level α (5 % by
+//! default): "no missing effect" is a statement at that level.
+//!
+//! The score test is a linearisation at the fitted base model: it detects
+//! reliably, but when the misfit is large two candidates may both look
+//! able to explain it. The significant candidates with the largest scores
+//! (`confirm_top`, 3 by default) are therefore refitted with the effect
+//! added, and ranked by the refitted χ² (the likelihood-ratio statistic
+//! χ²_base − χ²_with is reported): detection by the score, the choice by
+//! the likelihood ratio.
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, Normal};
+
+use crate::compare::Comparison;
+use crate::effects::{EffectInfo, Registry};
+use crate::error::DiscoveryError;
+use crate::fit::{fit, FitOptions, FitReport};
+use crate::measurement::MeasurementSet;
+use crate::model_spec::{ModelSpec, ParamSet};
+use crate::simulate::{predict, Simulator};
+
+/// Options of [`diagnose`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DiagnoseOptions {
+    /// Family-wise significance level. Default: 0.05.
+    pub alpha: f64,
+    /// Candidates to test by name; empty: every registered effect the
+    /// model lacks. Default: empty.
+    pub candidates: Vec<String>,
+    /// Significant candidates refitted to confirm the choice (0: rank by
+    /// the score alone). Default: 3.
+    pub confirm_top: usize,
+    /// Options of the confirming refits (their seeds are the baseline's).
+    /// Default: [`FitOptions::default`].
+    pub refit: FitOptions,
+}
+
+impl Default for DiagnoseOptions {
+    fn default() -> Self {
+        Self { alpha: 0.05, candidates: Vec::new(), confirm_top: 3, refit: FitOptions::default() }
+    }
+}
+
+/// The test of one candidate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CandidateTest {
+    /// The effect.
+    pub effect: EffectInfo,
+    /// Score statistic T (standard normal under the null).
+    pub statistic: f64,
+    /// Its p value (one- or two-sided, see `effect.two_sided`).
+    pub p_value: f64,
+    /// Holm-adjusted p value.
+    pub p_adjusted: f64,
+    /// Whether it is significant at the family-wise level.
+    pub significant: bool,
+    /// Estimated parameter value (linearised, clamped to the range).
+    pub estimate: f64,
+    /// χ² predicted after adding the effect and refitting.
+    pub predicted_chi2: f64,
+    /// ‖s⊥‖/‖s‖: how much of the effect the free parameters cannot mimic
+    /// (0: fully confounded or invisible in these observables).
+    pub distinct_fraction: f64,
+    /// The observations that carry the evidence, strongest first:
+    /// (label, z, share of the statistic).
+    pub evidence: Vec<(String, f64, f64)>,
+    /// χ² after refitting with the effect added (confirmed candidates).
+    pub refit_chi2: Option<f64>,
+    /// The effect's parameter in that refit.
+    pub refit_value: Option<f64>,
+}
+
+/// The outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Diagnosis {
+    /// χ² of the fitted model.
+    pub chi2: f64,
+    /// Its degrees of freedom.
+    pub dof: usize,
+    /// P(χ²_dof ≥ χ²).
+    pub misfit_p_value: f64,
+    /// The level used.
+    pub alpha: f64,
+    /// Candidates, most significant first.
+    pub ranked: Vec<CandidateTest>,
+    /// The best significant candidate, if any.
+    pub detected: Option<String>,
+    /// A sentence for a person.
+    pub summary: String,
+    /// Effects asked for that are already in the model (not tested).
+    pub skipped: Vec<String>,
+}
+
+/// What the tests start from: the model at its fitted point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baseline {
+    /// The model, free parameters at their fitted values.
+    pub model: ModelSpec,
+    /// Observation indices used.
+    pub used: Vec<usize>,
+    /// Their weights σ.
+    pub sigma: Vec<f64>,
+    /// Their whitened residuals z.
+    pub z: Vec<f64>,
+    /// Whitened Jacobian of the free parameters (may have no columns).
+    pub jacobian: Vec<Vec<f64>>,
+    /// The comparison at this point.
+    pub comparison: Comparison,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+}
+
+impl Baseline {
+    /// From a fit.
+    pub fn from_fit(f: &FitReport) -> Self {
+        Self {
+            model: f.model.clone(),
+            used: f.used.clone(),
+            sigma: f.sigma.clone(),
+            z: f.z.clone(),
+            jacobian: f.jacobian.clone(),
+            comparison: f.comparison.clone(),
+            seeds: f.comparison.seeds.clone(),
+        }
+    }
+
+    /// A model with nothing to fit, evaluated as it is.
+    pub fn evaluate(
+        sim: &dyn Simulator,
+        set: &MeasurementSet,
+        model: &ModelSpec,
+        registry: &Registry,
+        seeds: &[u64],
+    ) -> Result<Self, DiscoveryError> {
+        let c = crate::compare::compare(sim, set, model, registry, seeds)?;
+        let used: Vec<usize> = (0..c.rows.len()).filter(|&k| c.rows[k].z.is_finite()).collect();
+        Ok(Self {
+            model: model.clone(),
+            sigma: used.iter().map(|&k| c.rows[k].sigma).collect(),
+            z: used.iter().map(|&k| c.rows[k].z).collect(),
+            jacobian: vec![Vec::new(); used.len()],
+            used,
+            comparison: c,
+            seeds: seeds.to_vec(),
+        })
+    }
+}
+
+fn std_normal_sf(t: f64) -> f64 {
+    Normal::new(0.0, 1.0).map_or(f64::NAN, |n| 1.0 - n.cdf(t))
+}
+
+/// Holm's step-down adjusted p values (same order as `p`).
+pub fn holm(p: &[f64]) -> Vec<f64> {
+    let m = p.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
+    let mut adj = vec![1.0; m];
+    let mut running = 0.0f64;
+    for (rank, &i) in order.iter().enumerate() {
+        running = running.max(((m - rank) as f64 * p[i]).min(1.0));
+        adj[i] = running;
+    }
+    adj
+}
+
+/// Tests every candidate effect the baseline model lacks.
+pub fn diagnose(
+    sim: &dyn Simulator,
+    set: &MeasurementSet,
+    base: &Baseline,
+    registry: &Registry,
+    opts: &DiagnoseOptions,
+) -> Result<Diagnosis, DiscoveryError> {
+    let mut skipped = Vec::new();
+    let mut candidates: Vec<EffectInfo> = Vec::new();
+    let names: Vec<String> = if opts.candidates.is_empty() {
+        registry.effects().into_iter().map(|e| e.name).collect()
+    } else {
+        opts.candidates.clone()
+    };
+    for name in names {
+        let Some(e) = registry.effect(&name) else {
+            return Err(DiscoveryError::Refused(format!("unknown candidate effect \"{name}\"")));
+        };
+        if base.model.effects.contains(&name) {
+            if !opts.candidates.is_empty() {
+                skipped.push(name);
+            }
+            continue;
+        }
+        candidates.push(e);
+    }
+    let params = base.model.resolve(registry);
+    let mut points: Vec<ParamSet> = vec![params.clone()];
+    for c in &candidates {
+        let mut p = params.clone();
+        p.insert(c.parameter.clone(), c.probe);
+        points.push(p);
+    }
+    let preds = predict(sim, set, &points, &base.seeds, "diagnose")?;
+    let n = base.used.len();
+    let z = DVector::from_vec(base.z.clone());
+    let p_free = base.jacobian.first().map_or(0, |r| r.len());
+    let j = DMatrix::from_fn(n, p_free, |r, c| base.jacobian[r][c]);
+    // Projector onto the free parameters' span via the pseudo-inverse.
+    let j_pinv = if p_free > 0 { j.clone().pseudo_inverse(1e-10).ok() } else { None };
+    let labels: Vec<String> = base.used.iter().map(|&k| base.comparison.rows[k].label.clone()).collect();
+    let chi2 = z.norm_squared();
+    let mut tests = Vec::new();
+    for (ci, c) in candidates.iter().enumerate() {
+        let pc = &preds[ci + 1];
+        let s = DVector::from_iterator(
+            n,
+            base.used.iter().zip(&base.sigma).map(|(&k, sg)| {
+                let d = (pc.mean[k] - preds[0].mean[k]) / (sg * c.probe);
+                if d.is_finite() {
+                    d
+                } else {
+                    0.0
+                }
+            }),
+        );
+        let s_perp = match &j_pinv {
+            Some(pinv) => &s - &j * (pinv * &s),
+            None => s.clone(),
+        };
+        let norm = s_perp.norm();
+        let distinct = if s.norm() > 0.0 { norm / s.norm() } else { 0.0 };
+        let (t, p, est, pred_chi2, evidence) = if norm > 1e-12 && distinct > 1e-6 {
+            let t = -s_perp.dot(&z) / norm;
+            let p = if c.two_sided { 2.0 * std_normal_sf(t.abs()) } else { std_normal_sf(t) };
+            let helps = c.two_sided || t > 0.0;
+            let est = (t / norm).clamp(c.range.0, c.range.1);
+            let pred = if helps { (chi2 - t * t).max(0.0) } else { chi2 };
+            let mut ev: Vec<(String, f64, f64)> =
+                (0..n).map(|k| (labels[k].clone(), z[k], -s_perp[k] * z[k] / norm / t)).collect();
+            ev.sort_by(|a, b| b.2.total_cmp(&a.2));
+            ev.truncate(4);
+            (t, p, est, pred, ev)
+        } else {
+            (0.0, 1.0, 0.0, chi2, Vec::new())
+        };
+        tests.push(CandidateTest {
+            effect: c.clone(),
+            statistic: t,
+            p_value: p,
+            p_adjusted: 1.0,
+            significant: false,
+            estimate: est,
+            predicted_chi2: pred_chi2,
+            distinct_fraction: distinct,
+            evidence,
+            refit_chi2: None,
+            refit_value: None,
+        });
+    }
+    let adj = holm(&tests.iter().map(|t| t.p_value).collect::<Vec<_>>());
+    for (t, a) in tests.iter_mut().zip(adj) {
+        t.p_adjusted = a;
+        t.significant = a < opts.alpha;
+    }
+    tests.sort_by(|a, b| {
+        a.p_value.total_cmp(&b.p_value).then(b.statistic.abs().total_cmp(&a.statistic.abs()))
+    });
+    // Confirm the leading significant candidates by refitting with each.
+    let confirm: Vec<usize> =
+        (0..tests.len()).filter(|&k| tests[k].significant).take(opts.confirm_top).collect();
+    if confirm.len() > 1 {
+        let refit_opts = FitOptions { seeds: base.seeds.clone(), ..opts.refit.clone() };
+        for &k in &confirm {
+            let start = if tests[k].estimate != 0.0 { tests[k].estimate } else { tests[k].effect.probe };
+            let m = base.model.with_effect(&tests[k].effect, start)?;
+            let f = fit(sim, set, &m, registry, &refit_opts)?;
+            tests[k].refit_chi2 = Some(f.comparison.chi2);
+            tests[k].refit_value =
+                f.free.iter().find(|p| p.parameter == tests[k].effect.parameter).map(|p| p.value);
+        }
+        // Confirmed candidates first, by refitted χ²; the rest keep their order.
+        let key = |t: &CandidateTest| t.refit_chi2.unwrap_or(f64::INFINITY);
+        tests.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.p_value.total_cmp(&b.p_value)));
+    }
+    let dof = base.comparison.dof;
+    let misfit_p = crate::compare::chi2_p(chi2, dof);
+    let detected = tests.first().filter(|t| t.significant).map(|t| t.effect.name.clone());
+    let summary = summary(&tests, detected.is_some(), chi2, dof, misfit_p, opts.alpha);
+    Ok(Diagnosis {
+        chi2,
+        dof,
+        misfit_p_value: misfit_p,
+        alpha: opts.alpha,
+        ranked: tests,
+        detected,
+        summary,
+        skipped,
+    })
+}
+
+fn summary(tests: &[CandidateTest], detected: bool, chi2: f64, dof: usize, p: f64, alpha: f64) -> String {
+    let per = if dof > 0 { chi2 / dof as f64 } else { f64::NAN };
+    match tests.first() {
+        Some(t) if detected => {
+            let obs: Vec<String> = t
+                .evidence
+                .iter()
+                .filter(|e| e.2 > 0.0)
+                .map(|e| format!("{} (z = {:+.1})", e.0, e.1))
+                .collect();
+            let (after, value) = match (t.refit_chi2, t.refit_value) {
+                (Some(c), Some(v)) => (format!("{c:.1} (refitted)"), v),
+                _ => (format!("about {:.1} (linearised)", t.predicted_chi2), t.estimate),
+            };
+            format!(
+                "The residuals point to {} ({}): p = {:.2e}, Holm-adjusted {:.2e} < {alpha}. Adding it lowers \
+                 χ² from {chi2:.1} to {after} ({dof} dof), with {} ≈ {:.3}. The observables whose residual pattern \
+                 it matches: {}.",
+                t.effect.name,
+                t.effect.about,
+                t.p_value,
+                t.p_adjusted,
+                t.effect.parameter,
+                value,
+                obs.join(", ")
+            )
+        }
+        _ if p < alpha => format!(
+            "The model misfits (χ²/dof = {per:.2}, p = {p:.2e}) but no candidate effect explains the pattern at the \
+             {alpha} level (family-wise, Holm): the missing physics is not among the candidates tested."
+        ),
+        _ => format!(
+            "No missing effect detected: no candidate is significant at the {alpha} level (family-wise, Holm), and the \
+             misfit χ²/dof = {per:.2} (p = {p:.2}) is consistent with the uncertainties."
+        ),
+    }
+}

@@ -1,0 +1,186 @@
+//! The physical effects a model may contain and `diagnose` may propose:
+//! each is a contact effect with one parameter whose "off" value is zero.
+//!
+//! Built in: rolling resistance, JKR cohesion, particle-wall friction
+//! distinct from particle-particle friction, size polydispersity, a
+//! capillary liquid bridge and plastic unloading (all in `dem-contact` /
+//! `scenarios::SoilModel`). A user adds an effect written in their own
+//! crate by implementing [`UserEffect`] and registering it in a
+//! [`Registry`] (`docs/tutorial-user-effect.md`).
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use dem_contact::ContactLaw;
+use serde::{Deserialize, Serialize};
+
+/// The base model's parameters (Hertz-Mindlin, always present), with their
+/// defaults.
+pub const BASE_PARAMETERS: &[(&str, f64, &str)] = &[
+    ("shear_modulus", 5.0e7, "Pa"),
+    ("poisson_ratio", 0.2, ""),
+    ("density", 1661.0, "kg/m^3"),
+    ("restitution", 0.3, ""),
+    ("static_friction", 0.5, ""),
+];
+
+/// Fixed settings of the built-in effects (not candidates' parameters).
+pub const SETTINGS: &[(&str, f64, &str)] =
+    &[("bridge_surface_tension", 0.072, "N/m"), ("bridge_contact_angle", 0.0, "rad")];
+
+/// One effect: its name, its parameter and how `diagnose` probes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EffectInfo {
+    /// Name used in model files ("capillary_bridge").
+    pub name: String,
+    /// Its parameter ("bridge_volume_ratio"); off at 0.
+    pub parameter: String,
+    /// Unit of the parameter.
+    pub unit: String,
+    /// Step of the finite-difference sensitivity from the off value: a
+    /// physically meaningful size of the effect.
+    pub probe: f64,
+    /// Range a fit may use once the effect is added.
+    pub range: (f64, f64),
+    /// Whether the parameter may be negative (two-sided test).
+    pub two_sided: bool,
+    /// What the effect is, for people.
+    pub about: String,
+}
+
+fn info(
+    name: &str,
+    parameter: &str,
+    unit: &str,
+    probe: f64,
+    range: (f64, f64),
+    two_sided: bool,
+    about: &str,
+) -> EffectInfo {
+    EffectInfo {
+        name: name.into(),
+        parameter: parameter.into(),
+        unit: unit.into(),
+        probe,
+        range,
+        two_sided,
+        about: about.into(),
+    }
+}
+
+/// The built-in candidates.
+pub fn builtin_effects() -> Vec<EffectInfo> {
+    vec![
+        info(
+            "rolling_resistance",
+            "rolling_friction",
+            "",
+            0.1,
+            (0.0, 0.6),
+            false,
+            "constant-torque rolling resistance (EDEM type A)",
+        ),
+        info(
+            "jkr",
+            "surface_energy",
+            "J/m^2",
+            1.0,
+            (0.0, 10.0),
+            false,
+            "JKR adhesion of the soil-soil contacts",
+        ),
+        info(
+            "wall_friction",
+            "wall_friction_offset",
+            "",
+            0.15,
+            (-0.45, 0.6),
+            true,
+            "particle-wall friction differing from particle-particle friction by this offset",
+        ),
+        info(
+            "polydispersity",
+            "radius_spread",
+            "",
+            0.2,
+            (0.0, 0.5),
+            false,
+            "particle radii uniform in r(1 ± spread)",
+        ),
+        info(
+            "capillary_bridge",
+            "bridge_volume_ratio",
+            "",
+            0.02,
+            (0.0, 0.2),
+            false,
+            "pendular liquid bridges (Willett 2000 force, Lian 1993 rupture) of volume ratio V/r³",
+        ),
+        info(
+            "plasticity",
+            "plasticity_ratio",
+            "",
+            0.3,
+            (0.0, 0.8),
+            false,
+            "plastic unloading of the Hertz contact (plasticity ratio, e = √(1 − λp))",
+        ),
+    ]
+}
+
+/// A contact effect written outside this workspace, usable as a candidate.
+pub trait UserEffect: Send + Sync {
+    /// Its description (name, parameter, probe, range).
+    fn info(&self) -> EffectInfo;
+    /// The law at parameter `value` (the engine stacks it after the soil
+    /// model's own laws; `value` = 0 must be "off").
+    fn law(&self, value: f64) -> Box<dyn ContactLaw>;
+}
+
+/// The effects known to a session: the built-ins plus registered user
+/// effects.
+#[derive(Clone, Default)]
+pub struct Registry {
+    user: BTreeMap<String, Arc<dyn UserEffect>>,
+}
+
+impl std::fmt::Debug for Registry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Registry").field("user", &self.user.keys().collect::<Vec<_>>()).finish()
+    }
+}
+
+impl Registry {
+    /// The built-ins only.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a user effect (replacing one of the same name).
+    pub fn register(&mut self, effect: Arc<dyn UserEffect>) -> &mut Self {
+        self.user.insert(effect.info().name, effect);
+        self
+    }
+
+    /// Every effect, built-ins first.
+    pub fn effects(&self) -> Vec<EffectInfo> {
+        let mut v = builtin_effects();
+        v.extend(self.user.values().map(|u| u.info()));
+        v
+    }
+
+    /// The effect of this name.
+    pub fn effect(&self, name: &str) -> Option<EffectInfo> {
+        self.effects().into_iter().find(|e| e.name == name)
+    }
+
+    /// The user effect of this name.
+    pub fn user(&self, name: &str) -> Option<&Arc<dyn UserEffect>> {
+        self.user.get(name)
+    }
+
+    /// The user effects.
+    pub fn user_effects(&self) -> impl Iterator<Item = &Arc<dyn UserEffect>> {
+        self.user.values()
+    }
+}

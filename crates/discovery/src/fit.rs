@@ -1,0 +1,384 @@
+//! Calibrating a model's free parameters to every observable at once.
+//!
+//! Method: Levenberg-Marquardt on the whitened residuals z = (simulated −
+//! measured)/σ, parameters scaled to [0, 1] over their ranges and kept
+//! inside them, the Jacobian by forward differences. Why this and not a
+//! surrogate or a derivative-free search: the objective is a sum of
+//! squares of a few smooth observables, so Gauss-Newton steps converge in
+//! a handful of iterations; each iteration costs p + 1 simulation points,
+//! batched so the engine runs them in parallel and caches them; and the
+//! Jacobian it needs anyway is exactly what the identifiability report
+//! (rank, condition number, covariance, correlations) and the score tests
+//! of [`crate::diagnose`] are built from. The same seeds at every point
+//! (common random numbers) keep the differences from drowning in
+//! seed-to-seed scatter.
+//!
+//! The weights σ are fixed at the starting point (measurement uncertainty
+//! and the standard error of the replicate mean there), so every iteration
+//! minimises the same function.
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::compare::{chi2_p, Comparison};
+use crate::effects::Registry;
+use crate::error::DiscoveryError;
+use crate::measurement::MeasurementSet;
+use crate::model_spec::{ModelSpec, ParamSet};
+use crate::simulate::{predict, Prediction, Simulator};
+
+/// Options of [`fit`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FitOptions {
+    /// Replicate seeds at every point. Default: 1, 2, 3.
+    pub seeds: Vec<u64>,
+    /// Most iterations. Default: 30.
+    pub max_iterations: usize,
+    /// Finite-difference step, as a fraction of each range. Default: 0.02.
+    pub step: f64,
+    /// Stop when χ² falls by less than this fraction. Default: 1e-6.
+    pub tolerance: f64,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self { seeds: vec![1, 2, 3], max_iterations: 30, step: 0.02, tolerance: 1e-6 }
+    }
+}
+
+/// A fitted free parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FittedParameter {
+    /// Name.
+    pub parameter: String,
+    /// Fitted value.
+    pub value: f64,
+    /// Standard error (from the Jacobian, σ known).
+    pub se: f64,
+    /// 95 % confidence interval (value ± 1.96 se).
+    pub ci95: (f64, f64),
+    /// The allowed range.
+    pub range: (f64, f64),
+    /// Whether it ended on a bound of its range.
+    pub at_bound: bool,
+}
+
+/// What the data can and cannot pin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Identifiability {
+    /// Singular values of the whitened Jacobian (per unit of each scaled
+    /// parameter), largest first.
+    pub singular_values: Vec<f64>,
+    /// Numerical rank (singular values above 1e-6 of the largest).
+    pub rank: usize,
+    /// Largest over smallest singular value (∞ when rank-deficient).
+    pub condition_number: f64,
+    /// Parameter correlation matrix (rows in `free` order).
+    pub correlations: Vec<Vec<f64>>,
+    /// Plain warnings: unpinned parameters, confounded pairs.
+    pub warnings: Vec<String>,
+}
+
+/// The result of a fit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitReport {
+    /// The model with its free parameters at the fitted values.
+    pub model: ModelSpec,
+    /// Fitted free parameters.
+    pub free: Vec<FittedParameter>,
+    /// The comparison at the fitted point.
+    pub comparison: Comparison,
+    /// χ² at each accepted iterate (the start first).
+    pub chi2_history: Vec<f64>,
+    /// Iterations.
+    pub iterations: usize,
+    /// Simulation points evaluated.
+    pub points_evaluated: usize,
+    /// Identifiability at the fitted point.
+    pub identifiability: Identifiability,
+    /// Indices of the observations used (measurable at the start).
+    pub used: Vec<usize>,
+    /// Fixed weights σ of the used observations.
+    pub sigma: Vec<f64>,
+    /// Whitened Jacobian at the fit, `used.len()` rows × free columns, per
+    /// unit of each parameter's scaled value.
+    pub jacobian: Vec<Vec<f64>>,
+    /// Whitened residuals z at the fit (used observations).
+    pub z: Vec<f64>,
+}
+
+struct Problem<'a> {
+    sim: &'a dyn Simulator,
+    set: &'a MeasurementSet,
+    base: ParamSet,
+    names: Vec<String>,
+    ranges: Vec<(f64, f64)>,
+    measured: Vec<f64>,
+    seeds: &'a [u64],
+}
+
+impl Problem<'_> {
+    fn params(&self, u: &[f64]) -> ParamSet {
+        let mut p = self.base.clone();
+        for (k, name) in self.names.iter().enumerate() {
+            let (lo, hi) = self.ranges[k];
+            p.insert(name.clone(), lo + u[k] * (hi - lo));
+        }
+        p
+    }
+
+    fn eval(&self, us: &[Vec<f64>], stage: &str) -> Result<Vec<Prediction>, DiscoveryError> {
+        let pts: Vec<ParamSet> = us.iter().map(|u| self.params(u)).collect();
+        predict(self.sim, self.set, &pts, self.seeds, stage)
+    }
+}
+
+/// Whitened residual of the used observations (NaN becomes 0 with a note
+/// left to the comparison).
+fn whiten(pred: &Prediction, measured: &[f64], used: &[usize], sigma: &[f64]) -> DVector<f64> {
+    DVector::from_iterator(
+        used.len(),
+        used.iter().zip(sigma).map(|(&k, s)| {
+            let z = (pred.mean[k] - measured[k]) / s;
+            if z.is_finite() {
+                z
+            } else {
+                0.0
+            }
+        }),
+    )
+}
+
+/// Forward-difference Jacobian columns from the base and stepped points.
+fn jacobian(base: &DVector<f64>, stepped: &[DVector<f64>], steps: &[f64]) -> DMatrix<f64> {
+    let mut j = DMatrix::zeros(base.len(), stepped.len());
+    for (c, (col, h)) in stepped.iter().zip(steps).enumerate() {
+        j.set_column(c, &((col - base) / *h));
+    }
+    j
+}
+
+/// Points for a Jacobian around `u`: each coordinate stepped by `h`
+/// inwards (backwards at the upper bound).
+fn stepped_points(u: &[f64], h: f64) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let mut pts = Vec::new();
+    let mut steps = Vec::new();
+    for k in 0..u.len() {
+        let mut v = u.to_vec();
+        let s = if u[k] + h <= 1.0 { h } else { -h };
+        v[k] += s;
+        pts.push(v);
+        steps.push(s);
+    }
+    (pts, steps)
+}
+
+/// Identifiability of a whitened Jacobian (columns per unit of the scaled
+/// parameters; `widths` converts to parameter units).
+pub(crate) fn identifiability(
+    j: &DMatrix<f64>,
+    names: &[String],
+    widths: &[f64],
+) -> (Identifiability, Vec<f64>) {
+    let p = j.ncols();
+    let svd = j.clone().svd(true, true);
+    let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+    sv.sort_by(|a, b| b.total_cmp(a));
+    let smax = sv.first().copied().unwrap_or(0.0);
+    let rank = sv.iter().filter(|s| **s > 1e-6 * smax && **s > 0.0).count();
+    let condition_number = if rank == p && p > 0 { smax / sv[p - 1] } else { f64::INFINITY };
+    let jtj = j.transpose() * j;
+    let cov = jtj.clone().pseudo_inverse(1e-12 * smax * smax).unwrap_or_else(|_| DMatrix::zeros(p, p));
+    let se: Vec<f64> = (0..p).map(|k| cov[(k, k)].max(0.0).sqrt() * widths[k]).collect();
+    let mut corr = vec![vec![0.0; p]; p];
+    let mut warnings = Vec::new();
+    for a in 0..p {
+        for b in 0..p {
+            let d = (cov[(a, a)] * cov[(b, b)]).sqrt();
+            corr[a][b] = if d > 0.0 { cov[(a, b)] / d } else { f64::NAN };
+        }
+    }
+    if rank < p {
+        if let Some(v) = svd.v_t.as_ref() {
+            // The row of Vᵀ with the smallest singular value: a direction
+            // the data do not see.
+            let (k, _) =
+                svd.singular_values.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).expect("p > 0");
+            let combo: Vec<String> = (0..p)
+                .filter(|&c| v[(k, c)].abs() > 0.1)
+                .map(|c| format!("{:+.2}·{}", v[(k, c)], names[c]))
+                .collect();
+            warnings.push(format!(
+                "the data cannot pin {} parameter(s): rank {rank} of {p}; the combination {} is unconstrained",
+                p - rank,
+                combo.join(" ")
+            ));
+        }
+    }
+    for k in 0..p {
+        if !(1.96 * se[k] < 0.5 * widths[k]) {
+            warnings.push(format!(
+                "{} is not pinned by these data: its 95 % interval (±{:.3e}) is wider than half its range",
+                names[k],
+                1.96 * se[k]
+            ));
+        }
+    }
+    for a in 0..p {
+        for b in (a + 1)..p {
+            if corr[a][b].abs() > 0.95 {
+                warnings.push(format!(
+                    "{} and {} are confounded (correlation {:+.3}): the data fix a combination, not each",
+                    names[a], names[b], corr[a][b]
+                ));
+            }
+        }
+    }
+    (Identifiability { singular_values: sv, rank, condition_number, correlations: corr, warnings }, se)
+}
+
+/// Fits the free parameters of `model` to every observable of `set`.
+pub fn fit(
+    sim: &dyn Simulator,
+    set: &MeasurementSet,
+    model: &ModelSpec,
+    registry: &Registry,
+    opts: &FitOptions,
+) -> Result<FitReport, DiscoveryError> {
+    if model.free.is_empty() {
+        return Err(DiscoveryError::Refused(
+            "the model has no free parameter: nothing to fit (list some under \"free\")".into(),
+        ));
+    }
+    if opts.seeds.is_empty() {
+        return Err(DiscoveryError::Refused("fit needs at least one seed".into()));
+    }
+    let obs = set.observations();
+    let base = model.resolve(registry);
+    let names: Vec<String> = model.free.iter().map(|f| f.parameter.clone()).collect();
+    let ranges: Vec<(f64, f64)> = model.free.iter().map(|f| (f.low, f.high)).collect();
+    let widths: Vec<f64> = ranges.iter().map(|r| r.1 - r.0).collect();
+    let pb = Problem {
+        sim,
+        set,
+        base: base.clone(),
+        names: names.clone(),
+        ranges: ranges.clone(),
+        measured: obs.iter().map(|o| o.value).collect(),
+        seeds: &opts.seeds,
+    };
+    let mut u: Vec<f64> =
+        names.iter().zip(&ranges).map(|(n, (lo, hi))| ((base[n] - lo) / (hi - lo)).clamp(0.0, 1.0)).collect();
+    let h = opts.step.clamp(1e-6, 0.5);
+
+    // The start with its Jacobian, in one batch.
+    let (pts, mut steps) = stepped_points(&u, h);
+    let mut batch = vec![u.clone()];
+    batch.extend(pts);
+    let preds = pb.eval(&batch, "fit: start")?;
+    let mut points_evaluated = batch.len();
+    let start = &preds[0];
+    let used: Vec<usize> = (0..obs.len()).filter(|&k| start.mean[k].is_finite()).collect();
+    if used.len() < names.len() {
+        return Err(DiscoveryError::Refused(format!(
+            "{} measurable observations cannot fit {} free parameters",
+            used.len(),
+            names.len()
+        )));
+    }
+    let sigma: Vec<f64> =
+        used.iter().map(|&k| (obs[k].uncertainty.powi(2) + start.se[k].powi(2)).sqrt()).collect();
+    let mut z = whiten(start, &pb.measured, &used, &sigma);
+    let mut j = jacobian(
+        &z,
+        &preds[1..].iter().map(|p| whiten(p, &pb.measured, &used, &sigma)).collect::<Vec<_>>(),
+        &steps,
+    );
+    let mut best_pred = start.clone();
+    let mut chi2 = z.norm_squared();
+    let mut history = vec![chi2];
+    let mut lambda = 1e-2;
+    let mut iterations = 0;
+    while iterations < opts.max_iterations {
+        iterations += 1;
+        let jtj = j.transpose() * &j;
+        let g = j.transpose() * &z;
+        let mut a = jtj.clone();
+        for k in 0..a.nrows() {
+            a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
+        }
+        let Some(delta) = a.lu().solve(&(-&g)) else { break };
+        let trial: Vec<f64> = u.iter().zip(delta.iter()).map(|(a, d)| (a + d).clamp(0.0, 1.0)).collect();
+        let moved = trial.iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        if moved < 1e-9 {
+            break;
+        }
+        // The trial point and its Jacobian points together: one batch.
+        let (pts, trial_steps) = stepped_points(&trial, h);
+        let mut batch = vec![trial.clone()];
+        batch.extend(pts);
+        let preds = pb.eval(&batch, &format!("fit: iteration {iterations}"))?;
+        points_evaluated += batch.len();
+        let zt = whiten(&preds[0], &pb.measured, &used, &sigma);
+        let chi2_t = zt.norm_squared();
+        if chi2_t < chi2 {
+            let gain = (chi2 - chi2_t) / chi2.max(1e-300);
+            u = trial;
+            z = zt;
+            steps = trial_steps;
+            j = jacobian(
+                &z,
+                &preds[1..].iter().map(|p| whiten(p, &pb.measured, &used, &sigma)).collect::<Vec<_>>(),
+                &steps,
+            );
+            best_pred = preds[0].clone();
+            chi2 = chi2_t;
+            history.push(chi2);
+            lambda = (lambda / 3.0).max(1e-9);
+            if gain < opts.tolerance {
+                break;
+            }
+        } else {
+            lambda *= 4.0;
+            if lambda > 1e8 {
+                break;
+            }
+        }
+    }
+    let (ident, se_params) = identifiability(&j, &names, &widths);
+    let mut fitted = model.clone();
+    let params = pb.params(&u);
+    let mut free = Vec::new();
+    for (k, name) in names.iter().enumerate() {
+        let v = params[name];
+        fitted.parameters.insert(name.clone(), v);
+        free.push(FittedParameter {
+            parameter: name.clone(),
+            value: v,
+            se: se_params[k],
+            ci95: (v - 1.96 * se_params[k], v + 1.96 * se_params[k]),
+            range: ranges[k],
+            at_bound: u[k] <= 0.0 || u[k] >= 1.0,
+        });
+    }
+    let mut comparison = Comparison::new(set, &best_pred, names.len(), sim.name(), &opts.seeds);
+    // The fit's weights are fixed at the start; report the misfit it
+    // minimised.
+    comparison.chi2 = chi2;
+    comparison.chi2_per_dof = if comparison.dof > 0 { chi2 / comparison.dof as f64 } else { f64::NAN };
+    comparison.p_value = chi2_p(chi2, comparison.dof);
+    Ok(FitReport {
+        model: fitted,
+        free,
+        comparison,
+        chi2_history: history,
+        iterations,
+        points_evaluated,
+        identifiability: ident,
+        used,
+        sigma,
+        jacobian: (0..j.nrows()).map(|r| j.row(r).iter().copied().collect()).collect(),
+        z: z.iter().copied().collect(),
+    })
+}
