@@ -217,7 +217,8 @@ pub(crate) fn identifiability(
         }
     }
     for k in 0..p {
-        if !(1.96 * se[k] < 0.5 * widths[k]) {
+        let pinned = 1.96 * se[k] < 0.5 * widths[k];
+        if !pinned {
             warnings.push(format!(
                 "{} is not pinned by these data: its 95 % interval (±{:.3e}) is wider than half its range",
                 names[k],
@@ -280,12 +281,10 @@ pub fn fit(
     let mut points_evaluated = batch.len();
     let start = &preds[0];
     let used: Vec<usize> = (0..obs.len()).filter(|&k| start.mean[k].is_finite()).collect();
-    if used.len() < names.len() {
-        return Err(DiscoveryError::Refused(format!(
-            "{} measurable observations cannot fit {} free parameters",
-            used.len(),
-            names.len()
-        )));
+    if used.is_empty() {
+        return Err(DiscoveryError::Refused(
+            "no observation could be simulated at the start: nothing to fit".into(),
+        ));
     }
     let sigma: Vec<f64> =
         used.iter().map(|&k| (obs[k].uncertainty.powi(2) + start.se[k].powi(2)).sqrt()).collect();

@@ -35,7 +35,9 @@ pub struct Experiment {
     /// Conditions of the test.
     #[serde(default)]
     pub conditions: Conditions,
-    /// What was measured.
+    /// What was measured (may be empty: a set-up recorded with the data,
+    /// nothing to compare).
+    #[serde(default)]
     pub observables: Vec<Measured>,
 }
 
@@ -143,8 +145,8 @@ impl MeasurementSet {
     /// Checks every experiment and observable; `file` names the source in
     /// errors.
     pub fn validate(&self, file: &str) -> Result<(), DiscoveryError> {
-        if self.experiments.is_empty() {
-            return invalid(file, "experiments", "no experiment");
+        if self.experiments.iter().all(|e| e.observables.is_empty()) {
+            return invalid(file, "experiments", "no experiment has an observable: nothing to compare");
         }
         let mut names = BTreeSet::new();
         for e in &self.experiments {
@@ -156,9 +158,6 @@ impl MeasurementSet {
                 return invalid(file, at, "name used twice");
             }
             e.conditions.validate(file, &at, e.scenario)?;
-            if e.observables.is_empty() {
-                return invalid(file, at, "no observable");
-            }
             let mut seen = BTreeSet::new();
             for m in &e.observables {
                 let place = format!("{at} / observable \"{}\"", m.name);

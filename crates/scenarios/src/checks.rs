@@ -35,7 +35,7 @@ pub(crate) fn soil_sizes(r: f64, spread: f64) -> SizeDistribution {
     }
 }
 
-/// `count` soil particles of radius `r` by random sequential addition in
+/// `count` soil particles drawn from `sizes` by random sequential addition in
 /// the box from `min` to (`max_xy`, `height`). Addition near a packing of
 /// 0.3 can jam in a thin region for an unlucky seed: the region then grows
 /// by a quarter and the factory retries (deterministic, and only for the
@@ -44,8 +44,7 @@ pub(crate) fn fill_growing(
     min: [f64; 3],
     max_xy: [f64; 2],
     height: f64,
-    r: f64,
-    spread: f64,
+    sizes: SizeDistribution,
     count: usize,
     seed: u64,
     max_attempts: usize,
@@ -54,7 +53,7 @@ pub(crate) fn fill_growing(
     loop {
         let fill = RandomFill {
             region: Region { min, max: [max_xy[0], max_xy[1], h] },
-            sizes: soil_sizes(r, spread),
+            sizes: sizes.clone(),
             material: SOIL,
             target: FillTarget::Count(count),
             seed,

@@ -15,7 +15,7 @@ use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, fill_growing, radius_and_extents};
+use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
 use crate::observables::{Observables, Profile, Provenance};
 use crate::soil::{SoilModel, WALL};
 use crate::surface::{ends_in_a_face, slope_angle, surface_profile};
@@ -230,8 +230,15 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
     let mut sim = Simulation::new(config, (model.laws, extra), model.table()?)?;
-    let specs =
-        fill_growing([0.0; 3], [l, w], fill_height, r, model.radius_spread, cfg.particles, seed, 200_000)?;
+    let specs = fill_growing(
+        [0.0; 3],
+        [l, w],
+        fill_height,
+        soil_sizes(r, model.radius_spread),
+        cfg.particles,
+        seed,
+        200_000,
+    )?;
     sim.add_particles(&specs)?;
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;

@@ -39,7 +39,7 @@ use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, fill_growing, radius_and_extents};
+use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
 use crate::collapse::Fidelity;
 use crate::furrow_section::measure_section;
 use crate::observables::{Observables, Profile, Provenance};
@@ -376,8 +376,7 @@ pub fn run_furrow_with<X: ContactLaw + Copy>(
         [cfg.soil_start, 0.0, 0.0],
         [l, w],
         fill_height,
-        r,
-        cg.radius_spread,
+        soil_sizes(r, cg.radius_spread),
         cfg.particles,
         seed,
         50 * cfg.particles.max(4000),

@@ -1,0 +1,142 @@
+//! Bad measurement and model files get errors that name the file, the
+//! experiment and the field; refusals are reported, not crashed on.
+
+use std::path::{Path, PathBuf};
+
+use discovery::*;
+
+fn write(dir: &Path, name: &str, v: serde_json::Value) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    p
+}
+
+fn set_with(observable: serde_json::Value) -> serde_json::Value {
+    serde_json::json!({
+        "description": "test",
+        "experiments": [{ "name": "heap", "scenario": "collapse", "observables": [observable] }]
+    })
+}
+
+fn load_err(v: serde_json::Value) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "meas.json", v);
+    let e = MeasurementSet::load(&p).unwrap_err().to_string();
+    assert!(e.contains("meas.json"), "the file is named: {e}");
+    e
+}
+
+#[test]
+fn the_paper_measurements_load() {
+    let set = MeasurementSet::load(Path::new("../../data/measurements/paper.json")).unwrap();
+    assert_eq!(set.observations().len(), 7);
+    assert!(set.description.contains("MEASURED") && set.description.contains("ASSUMED"));
+    let plan: discovery::synth::Plan =
+        calibration::read_json(Path::new("../../data/discovery/plan_example.json")).unwrap();
+    plan.validate("plan_example.json").unwrap();
+}
+
+#[test]
+fn unknown_observable_wrong_unit_and_bad_uncertainty_name_the_place() {
+    let e = load_err(set_with(
+        serde_json::json!({ "name": "angle", "unit": "deg", "value": 50, "uncertainty": 1 }),
+    ));
+    assert!(
+        e.contains("experiment \"heap\"")
+            && e.contains("observable \"angle\"")
+            && e.contains("angle_of_repose"),
+        "{e}"
+    );
+    let e = load_err(set_with(
+        serde_json::json!({ "name": "angle_of_repose", "unit": "rad", "value": 0.9, "uncertainty": 0.01 }),
+    ));
+    assert!(e.contains("unit") && e.contains("\"deg\""), "{e}");
+    for u in [0.0, -1.0] {
+        let e = load_err(set_with(
+            serde_json::json!({ "name": "angle_of_repose", "unit": "deg", "value": 50, "uncertainty": u }),
+        ));
+        assert!(e.contains("uncertainty") && e.contains("must be > 0"), "{e}");
+    }
+    let e = load_err(set_with(serde_json::json!({ "name": "angle_of_repose", "unit": "deg", "value": 50 })));
+    assert!(e.contains("uncertainty") && e.contains("missing"), "{e}");
+    // Replicates stand in for value and uncertainty.
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "ok.json",
+        set_with(
+            serde_json::json!({ "name": "angle_of_repose", "unit": "deg", "replicates": [50.0, 52.0, 51.0] }),
+        ),
+    );
+    let o = MeasurementSet::load(&p).unwrap().observations();
+    assert_eq!(o[0].value, 51.0);
+    assert!((o[0].uncertainty - 1.0 / 3f64.sqrt()).abs() < 1e-12);
+}
+
+#[test]
+fn profile_and_condition_errors_name_the_field() {
+    let e = load_err(set_with(serde_json::json!({
+        "name": "surface", "unit": "m", "x_unit": "m", "x": [0.01, 0.02], "values": [0.05], "uncertainties": [0.001, 0.001]
+    })));
+    assert!(e.contains("values") && e.contains("1 entries for 2 stations"), "{e}");
+    let e = load_err(set_with(serde_json::json!({
+        "name": "surface", "unit": "m", "x_unit": "mm", "x": [10, 20], "values": [0.05, 0.04], "uncertainties": [0.001, 0.001]
+    })));
+    assert!(e.contains("x_unit"), "{e}");
+    let e = load_err(serde_json::json!({
+        "description": "t",
+        "experiments": [{ "name": "heap", "scenario": "collapse", "conditions": { "normal_stresses_kpa": [100] },
+            "observables": [{ "name": "angle_of_repose", "unit": "deg", "value": 50, "uncertainty": 1 }] }]
+    }));
+    assert!(e.contains("conditions / normal_stresses_kpa") && e.contains("shear experiments only"), "{e}");
+    let e = load_err(serde_json::json!({
+        "description": "t",
+        "experiments": [{ "name": "heap", "scenario": "collapse", "colour": "red", "observables": [] }]
+    }));
+    assert!(e.contains("colour"), "unknown fields are named: {e}");
+}
+
+#[test]
+fn model_files_are_validated_against_the_registry() {
+    let reg = Registry::new();
+    let dir = tempfile::tempdir().unwrap();
+    let err = |v: serde_json::Value| {
+        let p = write(dir.path(), "model.json", v);
+        let e = ModelSpec::load(&p, &reg).unwrap_err().to_string();
+        assert!(e.contains("model.json"), "{e}");
+        e
+    };
+    let e = err(serde_json::json!({ "effects": ["glue"] }));
+    assert!(e.contains("effects[0]") && e.contains("capillary_bridge"), "{e}");
+    let e = err(serde_json::json!({ "parameters": { "surface_energy": 1.0 } }));
+    assert!(e.contains("parameters / surface_energy") && e.contains("\"jkr\""), "{e}");
+    let e = err(serde_json::json!({ "free": [{ "parameter": "static_friction", "low": 0.9, "high": 0.1 }] }));
+    assert!(e.contains("free[0]") && e.contains("low < high"), "{e}");
+    let e = err(serde_json::json!({ "effects": ["jkr"] }));
+    assert!(e.contains("surface_energy") && e.contains("needs a value or a free range"), "{e}");
+}
+
+#[test]
+fn refusals_are_reported_not_crashed_on() {
+    let reg = Registry::new();
+    let set = MeasurementSet::load(Path::new("../../data/measurements/paper.json")).unwrap();
+    let fixed = ModelSpec {
+        description: String::new(),
+        effects: vec![],
+        parameters: Default::default(),
+        free: vec![],
+    };
+    let e = fit(&ClosedForm::default(), &set, &fixed, &reg, &FitOptions::default()).unwrap_err();
+    assert!(matches!(e, DiscoveryError::Refused(_)) && e.to_string().contains("no free parameter"), "{e}");
+    let jkr = reg.effect("jkr").unwrap();
+    let with = fixed.with_effect(&jkr, 1.0).unwrap();
+    let e = with.with_effect(&jkr, 1.0).unwrap_err();
+    assert!(e.to_string().contains("already in the model"), "{e}");
+    // diagnose with a candidate the model has: skipped and said so.
+    let base =
+        discovery::diagnose::Baseline::evaluate(&ClosedForm::default(), &set, &with, &reg, &[1, 2]).unwrap();
+    let opts = DiagnoseOptions { candidates: vec!["jkr".into(), "plasticity".into()], ..Default::default() };
+    let d = discovery::diagnose(&ClosedForm::default(), &set, &base, &reg, &opts).unwrap();
+    assert_eq!(d.skipped, vec!["jkr".to_string()]);
+    assert_eq!(d.ranked.len(), 1);
+}

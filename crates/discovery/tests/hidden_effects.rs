@@ -1,0 +1,140 @@
+//! Every candidate hidden in synthetic data is found, added, and recovered;
+//! data without a hidden effect raise no alarm. On the closed-form
+//! surrogate (`discovery::closed_form`), where the truth is exact and a
+//! data set costs milliseconds; the engine path is exercised in
+//! `engine_path.rs`.
+
+use std::path::Path;
+
+use discovery::diagnose::{diagnose, Baseline};
+use discovery::synth::{synth, Plan};
+use discovery::*;
+
+fn plan() -> Plan {
+    let p: Plan = calibration::read_json(Path::new("../../data/discovery/plan_example.json")).unwrap();
+    p.validate("plan_example.json").unwrap();
+    p
+}
+
+fn base(reg: &Registry) -> ModelSpec {
+    ModelSpec::load(Path::new("../../data/discovery/base_model.json"), reg).unwrap()
+}
+
+/// Each effect at a physically meaningful size.
+const HIDDEN: &[(&str, f64)] = &[
+    ("rolling_resistance", 0.15),
+    ("jkr", 2.0),
+    ("wall_friction", 0.25),
+    ("polydispersity", 0.3),
+    ("capillary_bridge", 0.03),
+    ("plasticity", 0.4),
+];
+
+#[test]
+fn each_hidden_effect_is_ranked_first_added_and_recovered() {
+    let reg = Registry::new();
+    let (plan, base) = (plan(), base(&reg));
+    let sim = ClosedForm::default();
+    for &(name, value) in HIDDEN {
+        let effect = reg.effect(name).unwrap();
+        let truth = base.with_effect(&effect, value).unwrap();
+        let data = synth(&sim, &truth, &plan, 11, &Noise::default(), &reg).unwrap();
+        let r = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
+        let first = &r.steps[0];
+        // The base model, fitted, misfits far beyond noise.
+        assert!(
+            first.fit.comparison.p_value < 1e-3,
+            "{name}: base misfit p = {}",
+            first.fit.comparison.p_value
+        );
+        // diagnose ranks the hidden effect first and detects it.
+        assert_eq!(first.diagnosis.ranked[0].effect.name, name, "{name}: {}", first.diagnosis.summary);
+        assert_eq!(first.diagnosis.detected.as_deref(), Some(name));
+        assert!(first.diagnosis.summary.contains(name));
+        // discover adds exactly it, then stops.
+        assert_eq!(r.model.effects, vec![name.to_string()], "{name}: {}", r.stopped);
+        let last = r.steps.last().unwrap();
+        assert!(last.diagnosis.detected.is_none(), "{name}: then {}", last.diagnosis.summary);
+        // The misfit falls to the noise level: χ² is plausible for its dof.
+        let c = &last.fit.comparison;
+        assert!(c.p_value > 1e-3, "{name}: final χ²/dof = {:.2}, p = {:.2e}", c.chi2_per_dof, c.p_value);
+        assert!(c.chi2 < 0.5 * first.fit.comparison.chi2);
+        // The hidden parameter is recovered within its 95 % interval.
+        let p = last.fit.free.iter().find(|p| p.parameter == effect.parameter).unwrap();
+        assert!(
+            p.ci95.0 <= value && value <= p.ci95.1,
+            "{name}: {} = {} ± {}, truth {value}",
+            p.parameter,
+            p.value,
+            p.se
+        );
+        assert!(
+            p.ci95.1 - p.ci95.0 < 0.5 * (effect.range.1 - effect.range.0),
+            "{name}: interval too wide to mean anything"
+        );
+    }
+}
+
+/// The issue asks for no false alarm in at least 19 of 20 seeds at the 5 %
+/// level. At a true family-wise rate of 5 % that happens with probability
+/// 0.74 only, so 20 seeds cannot check the level; 400 can. Measured: 16 of
+/// 400 data sets (4.0 %) raise an alarm at α = 5 %, and the score
+/// statistics have mean 0.06 and variance 1.02 (standard normal under the
+/// null). The first 20 seeds (100-119 in `docs/discovery.md`) give 2.
+#[test]
+fn no_hidden_effect_false_alarm_rate_is_the_stated_level() {
+    let reg = Registry::new();
+    let (plan, base) = (plan(), base(&reg));
+    let sim = ClosedForm::default();
+    let n = 400;
+    let (mut alarms, mut scores) = (0, Vec::new());
+    for seed in 1000..1000 + n {
+        let data = synth(&sim, &base, &plan, seed, &Noise::default(), &reg).unwrap();
+        let f = fit(&sim, &data, &base, &reg, &FitOptions::default()).unwrap();
+        let opts = DiagnoseOptions { confirm_top: 0, ..Default::default() };
+        let d = diagnose(&sim, &data, &Baseline::from_fit(&f), &reg, &opts).unwrap();
+        scores.extend(d.ranked.iter().map(|t| t.statistic));
+        alarms += d.detected.is_some() as u64;
+    }
+    // Under a 5 % rate the count is Binomial(400, 0.05): mean 20, sd 4.4;
+    // 30 is its 99 % upper bound.
+    assert!(alarms <= 30, "{alarms} false alarms in {n} null data sets");
+    let m = scores.iter().sum::<f64>() / scores.len() as f64;
+    let v = scores.iter().map(|z| (z - m).powi(2)).sum::<f64>() / scores.len() as f64;
+    assert!(m.abs() < 0.1 && (0.85..1.15).contains(&v), "score statistics: mean {m}, variance {v}");
+}
+
+#[test]
+fn a_model_that_already_has_the_truth_finds_nothing_more() {
+    let reg = Registry::new();
+    let (plan, base) = (plan(), base(&reg));
+    let sim = ClosedForm::default();
+    let truth = base.with_effect(&reg.effect("capillary_bridge").unwrap(), 0.03).unwrap();
+    let data = synth(&sim, &truth, &plan, 5, &Noise::default(), &reg).unwrap();
+    let r = discover(&sim, &data, &truth, &reg, &DiscoverOptions::default()).unwrap();
+    assert_eq!(r.steps.len(), 1, "{}", r.steps[0].diagnosis.summary);
+    assert!(
+        r.steps[0].diagnosis.ranked.iter().all(|t| t.effect.name != "capillary_bridge"),
+        "a candidate already in the model is not tested"
+    );
+}
+
+#[test]
+fn one_angle_cannot_pin_two_parameters_and_the_fit_says_so() {
+    let reg = Registry::new();
+    let sim = ClosedForm::default();
+    let mut base = base(&reg);
+    let plan: Plan = serde_json::from_value(serde_json::json!({
+        "experiments": [{ "name": "repose", "scenario": "collapse", "observables": [{ "name": "angle_of_repose" }] }]
+    }))
+    .unwrap();
+    base = base.with_effect(&reg.effect("rolling_resistance").unwrap(), 0.1).unwrap();
+    let data = synth(&sim, &base, &plan, 3, &Noise::default(), &reg).unwrap();
+    let f = fit(&sim, &data, &base, &reg, &FitOptions::default()).unwrap();
+    assert_eq!(f.identifiability.rank, 1, "{:?}", f.identifiability.singular_values);
+    assert!(
+        f.identifiability.warnings.iter().any(|w| w.contains("cannot pin")),
+        "{:?}",
+        f.identifiability.warnings
+    );
+}
