@@ -46,8 +46,8 @@ pub struct RunJob {
     file: PathBuf,
 }
 
-struct Bar {
-    bar: ProgressBar,
+pub(crate) struct Bar {
+    pub(crate) bar: ProgressBar,
 }
 
 impl Progress for Bar {

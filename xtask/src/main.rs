@@ -4,6 +4,7 @@
 mod bench_bed;
 mod calibrate;
 mod collapse;
+mod discover_cmd;
 mod fidelity;
 mod paper_check;
 mod shear;
@@ -37,6 +38,19 @@ enum Command {
     Collapse(collapse::Collapse),
     /// Run the direct shear test once; prints friction angle and cohesion.
     Shear(shear::Shear),
+    /// Simulate every experiment of a measurement set with a model and
+    /// compare: residuals, z-scores, χ²/dof, plots.
+    Compare(discover_cmd::ModelData),
+    /// Fit a model's free parameters to every observable at once, with an
+    /// identifiability report.
+    Fit(discover_cmd::ModelData),
+    /// At the fitted model, test each candidate effect the model lacks.
+    Diagnose(discover_cmd::Diagnose),
+    /// Compare, fit, diagnose, add the best candidate, refit, until none
+    /// is significant.
+    Discover(discover_cmd::ModelData),
+    /// Simulate a measurement set from a truth model and add noise.
+    Synth(discover_cmd::Synth),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -48,5 +62,10 @@ fn main() -> anyhow::Result<()> {
         Command::PaperCheck(args) => paper_check::run(args),
         Command::Collapse(args) => collapse::run(args),
         Command::Shear(args) => shear::run(args),
+        Command::Compare(args) => discover_cmd::compare(args),
+        Command::Fit(args) => discover_cmd::fit(args),
+        Command::Diagnose(args) => discover_cmd::diagnose(args),
+        Command::Discover(args) => discover_cmd::discover(args),
+        Command::Synth(args) => discover_cmd::synth(args),
     }
 }

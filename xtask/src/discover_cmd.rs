@@ -1,0 +1,244 @@
+//! `cargo xtask compare | fit | diagnose | discover | synth`: the
+//! comparison and diagnosis layer (crate `discovery`) on the command line.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use calibration::{Cache, Runner};
+use clap::{Args, ValueEnum};
+use discovery::diagnose::Baseline;
+use discovery::synth::Plan;
+use discovery::{
+    report, ClosedForm, DiagnoseOptions, DiscoverOptions, Engine, FitOptions, MeasurementSet, ModelSpec,
+    Noise, Registry, Simulator,
+};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::calibrate::Bar;
+use crate::fidelity::Level;
+
+/// What simulates the experiments.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum SimulatorKind {
+    /// The DEM engine (cached runs).
+    Engine,
+    /// The closed-form surrogate: milliseconds, for learning the workflow
+    /// and testing the statistics; not a soil model.
+    ClosedForm,
+}
+
+/// Arguments every command shares.
+#[derive(Args)]
+pub struct Common {
+    /// Simulator.
+    #[arg(long, value_enum, default_value_t = SimulatorKind::Engine)]
+    simulator: SimulatorKind,
+    /// Fidelity of the engine's scenarios.
+    #[arg(long, value_enum, default_value_t = Level::Quick)]
+    fidelity: Level,
+    /// Replicate seeds per point (1..=N).
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// Simulations run at a time.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// Run cache directory.
+    #[arg(long, default_value = "target/run-cache")]
+    cache: PathBuf,
+}
+
+/// Arguments of `compare`, `fit` and `discover`.
+#[derive(Args)]
+pub struct ModelData {
+    /// Model file (effects, parameters, free ranges).
+    #[arg(long, default_value = "data/discovery/base_model.json")]
+    model: PathBuf,
+    /// Measurement set.
+    #[arg(long, default_value = "data/measurements/paper.json")]
+    data: PathBuf,
+    /// Output directory.
+    #[arg(long, default_value = "target/discovery")]
+    out: PathBuf,
+    /// Family-wise significance level of the candidate tests.
+    #[arg(long, default_value_t = 0.05)]
+    alpha: f64,
+    #[command(flatten)]
+    common: Common,
+}
+
+/// Arguments of `diagnose`.
+#[derive(Args)]
+pub struct Diagnose {
+    /// Model file.
+    #[arg(long, default_value = "data/discovery/base_model.json")]
+    model: PathBuf,
+    /// Measurement set.
+    #[arg(long, default_value = "data/measurements/paper.json")]
+    data: PathBuf,
+    /// Where the diagnosis JSON goes.
+    #[arg(long, default_value = "target/discovery/diagnosis.json")]
+    json: PathBuf,
+    /// Family-wise significance level.
+    #[arg(long, default_value_t = 0.05)]
+    alpha: f64,
+    #[command(flatten)]
+    common: Common,
+}
+
+/// Arguments of `synth`.
+#[derive(Args)]
+pub struct Synth {
+    /// The truth model (base plus hidden effects).
+    #[arg(long)]
+    truth: PathBuf,
+    /// The experiments to simulate (a plan: names, scenarios, conditions,
+    /// observables and stations).
+    #[arg(long, default_value = "data/discovery/plan_example.json")]
+    experiments: PathBuf,
+    /// Noise seed (the truth's simulation seeds derive from it).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Relative measurement noise (one standard deviation).
+    #[arg(long, default_value_t = 0.03)]
+    noise: f64,
+    /// Noise on angles (deg).
+    #[arg(long, default_value_t = 1.0)]
+    angle_noise: f64,
+    /// Output measurement file.
+    #[arg(long)]
+    out: PathBuf,
+    #[command(flatten)]
+    common: Common,
+}
+
+fn bar() -> Bar {
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs, ETA {eta} — {msg}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    Bar { bar }
+}
+
+/// Runs `f` with the chosen simulator.
+fn with_simulator<T>(
+    c: &Common,
+    f: impl FnOnce(&dyn Simulator, &Registry, &[u64]) -> anyhow::Result<T>,
+) -> anyhow::Result<T> {
+    let registry = Registry::new();
+    let seeds: Vec<u64> = (1..=c.seeds.max(1)).collect();
+    match c.simulator {
+        SimulatorKind::ClosedForm => f(&ClosedForm::default(), &registry, &seeds),
+        SimulatorKind::Engine => {
+            let progress = bar();
+            let runner = Runner::new(Cache::open(&c.cache)?, c.jobs, &progress, None)?;
+            let engine = Engine { runner: &runner, fidelity: c.fidelity.preset(), registry: &registry };
+            let out = f(&engine, &registry, &seeds);
+            progress.bar.finish_and_clear();
+            let s = runner.stats();
+            eprintln!(
+                "runs: {} computed, {} from the cache, {} corrupt entries recomputed",
+                s.computed, s.cached, s.corrupt
+            );
+            out
+        }
+    }
+}
+
+fn load(model: &Path, data: &Path, registry: &Registry) -> anyhow::Result<(ModelSpec, MeasurementSet)> {
+    let m = ModelSpec::load(model, registry)?;
+    let d = MeasurementSet::load(data)?;
+    Ok((m, d))
+}
+
+fn print_files(files: &[PathBuf]) {
+    for f in files {
+        println!("  {}", f.display());
+    }
+}
+
+pub fn compare(a: ModelData) -> anyhow::Result<()> {
+    with_simulator(&a.common, |sim, reg, seeds| {
+        let (m, d) = load(&a.model, &a.data, reg)?;
+        let c = discovery::compare(sim, &d, &m, reg, seeds)?;
+        println!("{}", report::comparison_markdown(&c));
+        print_files(&report::write_comparison(&d, &c, &a.out)?);
+        Ok(())
+    })
+}
+
+pub fn fit(a: ModelData) -> anyhow::Result<()> {
+    with_simulator(&a.common, |sim, reg, seeds| {
+        let (m, d) = load(&a.model, &a.data, reg)?;
+        let f =
+            discovery::fit(sim, &d, &m, reg, &FitOptions { seeds: seeds.to_vec(), ..Default::default() })?;
+        println!("{}", report::fit_markdown(&f));
+        println!("{}", report::comparison_markdown(&f.comparison));
+        print_files(&report::write_fit(&d, &f, &a.out)?);
+        Ok(())
+    })
+}
+
+pub fn diagnose(a: Diagnose) -> anyhow::Result<()> {
+    with_simulator(&a.common, |sim, reg, seeds| {
+        let (m, d) = load(&a.model, &a.data, reg)?;
+        let base = if m.free.is_empty() {
+            eprintln!("note: the model has no free parameter; testing it as it is, without a fit");
+            Baseline::evaluate(sim, &d, &m, reg, seeds)?
+        } else {
+            Baseline::from_fit(&discovery::fit(
+                sim,
+                &d,
+                &m,
+                reg,
+                &FitOptions { seeds: seeds.to_vec(), ..Default::default() },
+            )?)
+        };
+        let opts = DiagnoseOptions { alpha: a.alpha, ..Default::default() };
+        let diag = discovery::diagnose(sim, &d, &base, reg, &opts)?;
+        println!("{}", report::diagnosis_markdown(&diag));
+        report::write_json(&a.json, &diag)?;
+        println!("  {}", a.json.display());
+        Ok(())
+    })
+}
+
+pub fn discover(a: ModelData) -> anyhow::Result<()> {
+    with_simulator(&a.common, |sim, reg, seeds| {
+        let (m, d) = load(&a.model, &a.data, reg)?;
+        let opts = DiscoverOptions {
+            fit: FitOptions { seeds: seeds.to_vec(), ..Default::default() },
+            diagnose: DiagnoseOptions { alpha: a.alpha, ..Default::default() },
+            max_added: 0,
+        };
+        let r = discovery::discover(sim, &d, &m, reg, &opts)?;
+        for (k, s) in r.steps.iter().enumerate() {
+            let c = &s.fit.comparison;
+            println!(
+                "round {k}: effects [{}], χ²/dof = {:.2} (p = {:.2e}){}",
+                s.effects.join(", "),
+                c.chi2_per_dof,
+                c.p_value,
+                s.added.as_ref().map(|e| format!(" → add {e}")).unwrap_or_default()
+            );
+            println!("  {}", s.diagnosis.summary);
+        }
+        println!("stopped: {}", r.stopped);
+        print_files(&report::write_discover(&d, &r, &a.out)?);
+        Ok(())
+    })
+}
+
+pub fn synth(a: Synth) -> anyhow::Result<()> {
+    with_simulator(&a.common, |sim, reg, _| {
+        let truth = ModelSpec::load(&a.truth, reg)?;
+        let plan: Plan = calibration::read_json(&a.experiments)?;
+        plan.validate(&a.experiments.display().to_string())?;
+        let noise = Noise { relative: a.noise, angle_deg: a.angle_noise, ..Noise::default() };
+        let set = discovery::synth(sim, &truth, &plan, a.seed, &noise, reg)?;
+        report::write_json(&a.out, &set).with_context(|| format!("writing {}", a.out.display()))?;
+        println!("wrote {} ({} observations)", a.out.display(), set.observations().len());
+        Ok(())
+    })
+}
