@@ -34,7 +34,7 @@ use crate::error::DiscoveryError;
 use crate::fit::{fit, FitOptions, FitReport};
 use crate::measurement::MeasurementSet;
 use crate::model_spec::{ModelSpec, ParamSet};
-use crate::simulate::{predict, Simulator};
+use crate::simulate::{predict, Prediction, Simulator};
 
 /// Options of [`diagnose`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -86,6 +86,8 @@ pub struct CandidateTest {
     pub refit_chi2: Option<f64>,
     /// The effect's parameter in that refit.
     pub refit_value: Option<f64>,
+    /// Why the candidate could not be tested (its runs failed).
+    pub error: Option<String>,
 }
 
 /// The outcome.
@@ -142,7 +144,8 @@ impl Baseline {
         }
     }
 
-    /// A model with nothing to fit, evaluated as it is.
+    /// A model with nothing to fit, evaluated as it is
+    /// ([`crate::fit::evaluate`]).
     pub fn evaluate(
         sim: &dyn Simulator,
         set: &MeasurementSet,
@@ -150,17 +153,7 @@ impl Baseline {
         registry: &Registry,
         seeds: &[u64],
     ) -> Result<Self, DiscoveryError> {
-        let c = crate::compare::compare(sim, set, model, registry, seeds)?;
-        let used: Vec<usize> = (0..c.rows.len()).filter(|&k| c.rows[k].z.is_finite()).collect();
-        Ok(Self {
-            model: model.clone(),
-            sigma: used.iter().map(|&k| c.rows[k].sigma).collect(),
-            z: used.iter().map(|&k| c.rows[k].z).collect(),
-            jacobian: vec![Vec::new(); used.len()],
-            used,
-            comparison: c,
-            seeds: seeds.to_vec(),
-        })
+        Ok(Self::from_fit(&crate::fit::evaluate(sim, set, model, registry, seeds)?))
     }
 }
 
@@ -216,7 +209,34 @@ pub fn diagnose(
         p.insert(c.parameter.clone(), c.probe);
         points.push(p);
     }
-    let preds = predict(sim, set, &points, &base.seeds, "diagnose")?;
+    // All points in one batch (parallel); if a run fails, each candidate
+    // alone, so that one effect the scenario cannot simulate (a bridge
+    // longer than a periodic slice allows) is reported, not fatal.
+    let preds: Vec<Result<Prediction, String>> = match predict(sim, set, &points, &base.seeds, "diagnose") {
+        Ok(p) => p.into_iter().map(Ok).collect(),
+        Err(_) => points
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let stage = if k == 0 {
+                    "diagnose: base".to_string()
+                } else {
+                    format!("diagnose: {}", candidates[k - 1].name)
+                };
+                predict(sim, set, std::slice::from_ref(p), &base.seeds, &stage)
+                    .map(|mut v| v.remove(0))
+                    .map_err(|e| e.to_string())
+            })
+            .collect(),
+    };
+    let base_pred = match &preds[0] {
+        Ok(p) => p.clone(),
+        Err(e) => {
+            return Err(DiscoveryError::Refused(format!(
+                "the fitted model itself could not be simulated: {e}"
+            )))
+        }
+    };
     let n = base.used.len();
     let z = DVector::from_vec(base.z.clone());
     let p_free = base.jacobian.first().map_or(0, |r| r.len());
@@ -227,11 +247,30 @@ pub fn diagnose(
     let chi2 = z.norm_squared();
     let mut tests = Vec::new();
     for (ci, c) in candidates.iter().enumerate() {
-        let pc = &preds[ci + 1];
+        let pc = match &preds[ci + 1] {
+            Ok(p) => p,
+            Err(e) => {
+                tests.push(CandidateTest {
+                    effect: c.clone(),
+                    statistic: f64::NAN,
+                    p_value: f64::NAN,
+                    p_adjusted: f64::NAN,
+                    significant: false,
+                    estimate: f64::NAN,
+                    predicted_chi2: f64::NAN,
+                    distinct_fraction: f64::NAN,
+                    evidence: Vec::new(),
+                    refit_chi2: None,
+                    refit_value: None,
+                    error: Some(e.clone()),
+                });
+                continue;
+            }
+        };
         let s = DVector::from_iterator(
             n,
             base.used.iter().zip(&base.sigma).map(|(&k, sg)| {
-                let d = (pc.mean[k] - preds[0].mean[k]) / (sg * c.probe);
+                let d = (pc.mean[k] - base_pred.mean[k]) / (sg * c.probe);
                 if d.is_finite() {
                     d
                 } else {
@@ -271,6 +310,7 @@ pub fn diagnose(
             evidence,
             refit_chi2: None,
             refit_value: None,
+            error: None,
         });
     }
     let adj = holm(&tests.iter().map(|t| t.p_value).collect::<Vec<_>>());

@@ -1,13 +1,14 @@
 //! Add the missing effect and watch the error fall: fit, diagnose, add
 //! the best significant candidate (free, starting at its estimate), refit,
-//! and repeat until no candidate is significant.
+//! and repeat until no candidate is significant. A starting model without
+//! free parameters is evaluated as it is in the first round.
 
 use serde::{Deserialize, Serialize};
 
 use crate::diagnose::{diagnose, Baseline, DiagnoseOptions, Diagnosis};
 use crate::effects::Registry;
 use crate::error::DiscoveryError;
-use crate::fit::{fit, FitOptions, FitReport};
+use crate::fit::{evaluate, fit, FitOptions, FitReport};
 use crate::measurement::MeasurementSet;
 use crate::model_spec::ModelSpec;
 use crate::simulate::Simulator;
@@ -69,7 +70,11 @@ pub fn discover(
     let mut current = model.clone();
     let mut steps = Vec::new();
     let stopped = loop {
-        let f = fit(sim, set, &current, registry, &opts.fit)?;
+        let f = if current.free.is_empty() {
+            evaluate(sim, set, &current, registry, &opts.fit.seeds)?
+        } else {
+            fit(sim, set, &current, registry, &opts.fit)?
+        };
         let d = diagnose(sim, set, &Baseline::from_fit(&f), registry, &opts.diagnose)?;
         let next = d.detected.clone();
         let added_count = steps.iter().filter(|s: &&DiscoverStep| s.added.is_some()).count();

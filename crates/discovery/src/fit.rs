@@ -381,3 +381,39 @@ pub fn fit(
         z: z.iter().copied().collect(),
     })
 }
+
+/// A model with nothing to fit, evaluated as it is, in the shape of a fit
+/// (no free parameters, no iterations): what `discover` and `diagnose`
+/// start from when a model has no free parameter.
+pub fn evaluate(
+    sim: &dyn Simulator,
+    set: &MeasurementSet,
+    model: &ModelSpec,
+    registry: &Registry,
+    seeds: &[u64],
+) -> Result<FitReport, DiscoveryError> {
+    let c = crate::compare::compare(sim, set, model, registry, seeds)?;
+    let used: Vec<usize> = (0..c.rows.len()).filter(|&k| c.rows[k].z.is_finite()).collect();
+    if used.is_empty() {
+        return Err(DiscoveryError::Refused("no observation could be simulated".into()));
+    }
+    Ok(FitReport {
+        model: model.clone(),
+        free: Vec::new(),
+        chi2_history: vec![c.chi2],
+        iterations: 0,
+        points_evaluated: 1,
+        identifiability: Identifiability {
+            singular_values: Vec::new(),
+            rank: 0,
+            condition_number: f64::NAN,
+            correlations: Vec::new(),
+            warnings: Vec::new(),
+        },
+        sigma: used.iter().map(|&k| c.rows[k].sigma).collect(),
+        z: used.iter().map(|&k| c.rows[k].z).collect(),
+        jacobian: vec![Vec::new(); used.len()],
+        used,
+        comparison: c,
+    })
+}

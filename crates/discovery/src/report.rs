@@ -130,6 +130,15 @@ pub fn diagnosis_markdown(d: &Diagnosis) -> String {
         d.summary
     );
     for (k, t) in d.ranked.iter().enumerate() {
+        if let Some(e) = &t.error {
+            s += &format!(
+                "| {} | {} ({}) | — | — | — | not tested: {e} | | | |\n",
+                k + 1,
+                t.effect.name,
+                t.effect.parameter
+            );
+            continue;
+        }
         s += &format!(
             "| {} | {} ({}) | {:+.2} | {:.2e} | {:.2e} | {} | {} | {:.1} | {:.2} |\n",
             k + 1,

@@ -121,10 +121,10 @@ impl CollapseConfig {
             },
             Fidelity::Test => Self {
                 box_length: 0.05,
-                box_width: 0.02,
+                box_width: 0.025,
                 box_height: 0.05,
                 periodic_width: true,
-                particles: 300,
+                particles: 375,
                 runout_length: 0.06,
                 settle_max_time: 1.0,
                 flow_time: (0.2, 1.0),
