@@ -94,8 +94,16 @@ fn calibrate_and_verify_furrow_end_to_end_at_test_fidelity() {
         assert!(s.simulated_depth_mm > 10.0 && s.simulated_depth_mm < 60.0, "{s:?}");
         let eq8 =
             50.0 * ((50.0 - s.simulated_width_mm).abs() / 50.0 + (45.0 - s.simulated_depth_mm).abs() / 45.0);
-        assert!((s.comprehensive_error_percent - eq8).abs() < 1e-9);
+        // A width that cannot be measured (a bank below the surface level at
+        // the last station of the tiny test bin) propagates as NaN.
+        if s.simulated_width_mm.is_finite() {
+            assert!((s.comprehensive_error_percent - eq8).abs() < 1e-9, "{s:?}");
+        } else {
+            assert!(s.comprehensive_error_percent.is_nan(), "{s:?}");
+        }
     }
+    let measured_widths = fr.stations.iter().filter(|s| s.simulated_width_mm.is_finite()).count();
+    assert!(measured_widths >= 2, "{:?}", fr.stations);
     assert!(fr.draught_force_n > 0.0);
     let ff = write_furrow_report(&fr, out.path()).unwrap();
     assert_eq!(ff.plots.len(), 3);
