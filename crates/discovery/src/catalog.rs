@@ -83,6 +83,15 @@ const FURROW: &[ObservableInfo] = &[
     scalar("vertical_force_mean", "N", "steady vertical force on the opener"),
     profile("furrow_width", "m", "m", "furrow width at stations along the bin"),
     profile("furrow_depth", "m", "m", "furrow depth at stations along the bin"),
+    profile(
+        "section_1",
+        "m",
+        "m",
+        "furrow cross-section: surface height across the bin at the first station",
+    ),
+    profile("section_2", "m", "m", "furrow cross-section at the second station"),
+    profile("section_3", "m", "m", "furrow cross-section at the third station"),
+    profile("section_4", "m", "m", "furrow cross-section at the fourth station"),
 ];
 
 /// The observables of a scenario.

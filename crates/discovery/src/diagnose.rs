@@ -370,7 +370,7 @@ fn summary(tests: &[CandidateTest], detected: bool, chi2: f64, dof: usize, p: f6
             };
             format!(
                 "The residuals point to {} ({}): p = {:.2e}, Holm-adjusted {:.2e} < {alpha}. Adding it lowers \
-                 χ² from {chi2:.1} to {after} ({dof} dof), with {} ≈ {:.3}. The observables whose residual pattern \
+                 χ² from {chi2:.1} ({dof} dof) to {after}, with {} ≈ {:.3}. The observables whose residual pattern \
                  it matches: {}.",
                 t.effect.name,
                 t.effect.about,

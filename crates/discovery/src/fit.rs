@@ -39,11 +39,24 @@ pub struct FitOptions {
     pub step: f64,
     /// Stop when χ² falls by less than this fraction. Default: 1e-6.
     pub tolerance: f64,
+    /// Stop when χ² falls by less than this (χ² units: far below its own
+    /// scatter √(2·dof), so further steps change nothing that matters and
+    /// cost engine runs). Default: 1e-3.
+    pub chi2_tolerance: f64,
+    /// Stop after this many rejected steps in a row. Default: 6.
+    pub max_rejections: usize,
 }
 
 impl Default for FitOptions {
     fn default() -> Self {
-        Self { seeds: vec![1, 2, 3], max_iterations: 30, step: 0.02, tolerance: 1e-6 }
+        Self {
+            seeds: vec![1, 2, 3],
+            max_iterations: 30,
+            step: 0.02,
+            tolerance: 1e-6,
+            chi2_tolerance: 1e-3,
+            max_rejections: 6,
+        }
     }
 }
 
@@ -299,6 +312,7 @@ pub fn fit(
     let mut history = vec![chi2];
     let mut lambda = 1e-2;
     let mut iterations = 0;
+    let mut rejections = 0;
     while iterations < opts.max_iterations {
         iterations += 1;
         let jtj = j.transpose() * &j;
@@ -322,7 +336,9 @@ pub fn fit(
         let zt = whiten(&preds[0], &pb.measured, &used, &sigma);
         let chi2_t = zt.norm_squared();
         if chi2_t < chi2 {
-            let gain = (chi2 - chi2_t) / chi2.max(1e-300);
+            rejections = 0;
+            let drop = chi2 - chi2_t;
+            let gain = drop / chi2.max(1e-300);
             u = trial;
             z = zt;
             steps = trial_steps;
@@ -335,12 +351,13 @@ pub fn fit(
             chi2 = chi2_t;
             history.push(chi2);
             lambda = (lambda / 3.0).max(1e-9);
-            if gain < opts.tolerance {
+            if gain < opts.tolerance || drop < opts.chi2_tolerance {
                 break;
             }
         } else {
             lambda *= 4.0;
-            if lambda > 1e8 {
+            rejections += 1;
+            if lambda > 1e8 || rejections >= opts.max_rejections {
                 break;
             }
         }

@@ -126,13 +126,13 @@ pub fn fit_markdown(f: &FitReport) -> String {
 /// The diagnosis as markdown.
 pub fn diagnosis_markdown(d: &Diagnosis) -> String {
     let mut s = format!(
-        "{}\n\n| rank | effect | T | p | Holm p | significant | estimate | predicted χ² | distinct |\n|---|---|---|---|---|---|---|---|---|\n",
+        "{}\n\n| rank | effect | T | p | Holm p | significant | estimate | predicted χ² | refitted χ² (value) | distinct |\n|---|---|---|---|---|---|---|---|---|---|\n",
         d.summary
     );
     for (k, t) in d.ranked.iter().enumerate() {
         if let Some(e) = &t.error {
             s += &format!(
-                "| {} | {} ({}) | — | — | — | not tested: {e} | | | |\n",
+                "| {} | {} ({}) | — | — | — | not tested: {e} | | | | |\n",
                 k + 1,
                 t.effect.name,
                 t.effect.parameter
@@ -140,7 +140,7 @@ pub fn diagnosis_markdown(d: &Diagnosis) -> String {
             continue;
         }
         s += &format!(
-            "| {} | {} ({}) | {:+.2} | {:.2e} | {:.2e} | {} | {} | {:.1} | {:.2} |\n",
+            "| {} | {} ({}) | {:+.2} | {:.2e} | {:.2e} | {} | {} | {:.1} | {} | {:.2} |\n",
             k + 1,
             t.effect.name,
             t.effect.parameter,
@@ -150,6 +150,10 @@ pub fn diagnosis_markdown(d: &Diagnosis) -> String {
             if t.significant { "yes" } else { "no" },
             num(t.estimate),
             t.predicted_chi2,
+            match (t.refit_chi2, t.refit_value) {
+                (Some(c), Some(v)) => format!("{c:.1} ({})", num(v)),
+                _ => "—".into(),
+            },
             t.distinct_fraction
         );
     }

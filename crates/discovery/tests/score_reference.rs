@@ -95,7 +95,14 @@ fn score_statistic_equals_the_statsmodels_wald_z() {
     model.validate("(test)", &reg).unwrap();
     let (z_a, z_b, chi2, beta) = (r.z_a, r.z_b, r.chi2_base, r.beta_base.clone());
     let sim = Linear(r);
-    let opts = FitOptions { seeds: vec![1], max_iterations: 200, tolerance: 1e-14, ..FitOptions::default() };
+    let opts = FitOptions {
+        seeds: vec![1],
+        max_iterations: 200,
+        tolerance: 1e-14,
+        chi2_tolerance: 0.0,
+        max_rejections: 50,
+        ..FitOptions::default()
+    };
     let f = fit(&sim, &set, &model, &reg, &opts).unwrap();
     assert!((f.comparison.chi2 - chi2).abs() < 1e-8 * chi2, "{} vs {chi2}", f.comparison.chi2);
     for (p, b) in f.free.iter().zip(&beta) {
