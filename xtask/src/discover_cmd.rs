@@ -45,6 +45,17 @@ pub struct Common {
     /// Run cache directory.
     #[arg(long, default_value = "target/run-cache")]
     cache: PathBuf,
+    /// Finite-difference step of the fit, as a fraction of each range
+    /// (engine runs are chaotic: a step small against their scatter makes
+    /// the Jacobian noisy and the intervals too narrow).
+    #[arg(long, default_value_t = 0.02)]
+    fd_step: f64,
+}
+
+impl Common {
+    fn fit_options(&self, seeds: &[u64]) -> FitOptions {
+        FitOptions { seeds: seeds.to_vec(), step: self.fd_step, ..Default::default() }
+    }
 }
 
 /// Arguments of `compare`, `fit` and `discover`.
@@ -171,8 +182,7 @@ pub fn compare(a: ModelData) -> anyhow::Result<()> {
 pub fn fit(a: ModelData) -> anyhow::Result<()> {
     with_simulator(&a.common, |sim, reg, seeds| {
         let (m, d) = load(&a.model, &a.data, reg)?;
-        let f =
-            discovery::fit(sim, &d, &m, reg, &FitOptions { seeds: seeds.to_vec(), ..Default::default() })?;
+        let f = discovery::fit(sim, &d, &m, reg, &a.common.fit_options(seeds))?;
         println!("{}", report::fit_markdown(&f));
         println!("{}", report::comparison_markdown(&f.comparison));
         print_files(&report::write_fit(&d, &f, &a.out)?);
@@ -187,15 +197,10 @@ pub fn diagnose(a: Diagnose) -> anyhow::Result<()> {
             eprintln!("note: the model has no free parameter; testing it as it is, without a fit");
             Baseline::evaluate(sim, &d, &m, reg, seeds)?
         } else {
-            Baseline::from_fit(&discovery::fit(
-                sim,
-                &d,
-                &m,
-                reg,
-                &FitOptions { seeds: seeds.to_vec(), ..Default::default() },
-            )?)
+            Baseline::from_fit(&discovery::fit(sim, &d, &m, reg, &a.common.fit_options(seeds))?)
         };
-        let opts = DiagnoseOptions { alpha: a.alpha, ..Default::default() };
+        let opts =
+            DiagnoseOptions { alpha: a.alpha, refit: a.common.fit_options(seeds), ..Default::default() };
         let diag = discovery::diagnose(sim, &d, &base, reg, &opts)?;
         println!("{}", report::diagnosis_markdown(&diag));
         report::write_json(&a.json, &diag)?;
@@ -208,8 +213,12 @@ pub fn discover(a: ModelData) -> anyhow::Result<()> {
     with_simulator(&a.common, |sim, reg, seeds| {
         let (m, d) = load(&a.model, &a.data, reg)?;
         let opts = DiscoverOptions {
-            fit: FitOptions { seeds: seeds.to_vec(), ..Default::default() },
-            diagnose: DiagnoseOptions { alpha: a.alpha, ..Default::default() },
+            fit: a.common.fit_options(seeds),
+            diagnose: DiagnoseOptions {
+                alpha: a.alpha,
+                refit: a.common.fit_options(seeds),
+                ..Default::default()
+            },
             max_added: 0,
         };
         let r = discovery::discover(sim, &d, &m, reg, &opts)?;

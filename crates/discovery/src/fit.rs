@@ -89,8 +89,24 @@ pub struct Identifiability {
     pub condition_number: f64,
     /// Parameter correlation matrix (rows in `free` order).
     pub correlations: Vec<Vec<f64>>,
-    /// Plain warnings: unpinned parameters, confounded pairs.
+    /// Plain warnings: unpinned parameters, confounded pairs, intervals
+    /// the χ² scan contradicts.
     pub warnings: Vec<String>,
+    /// The check of each linearised interval: χ² simulated at value ∓ 2 se
+    /// (clamped to the range) minus the fitted χ². A quadratic χ² gives 4
+    /// at both ends.
+    pub interval_check: Vec<IntervalCheck>,
+}
+
+/// χ² rise at the ends of a ±2 se interval.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IntervalCheck {
+    /// The parameter.
+    pub parameter: String,
+    /// χ²(value − 2 se) − χ²(fit).
+    pub below: f64,
+    /// χ²(value + 2 se) − χ²(fit).
+    pub above: f64,
 }
 
 /// The result of a fit.
@@ -249,7 +265,17 @@ pub(crate) fn identifiability(
             }
         }
     }
-    (Identifiability { singular_values: sv, rank, condition_number, correlations: corr, warnings }, se)
+    (
+        Identifiability {
+            singular_values: sv,
+            rank,
+            condition_number,
+            correlations: corr,
+            warnings,
+            interval_check: Vec::new(),
+        },
+        se,
+    )
 }
 
 /// Fits the free parameters of `model` to every observable of `set`.
@@ -362,7 +388,41 @@ pub fn fit(
             }
         }
     }
-    let (ident, se_params) = identifiability(&j, &names, &widths);
+    let (mut ident, se_params) = identifiability(&j, &names, &widths);
+    // Check each linearised interval where it matters: simulate its ends.
+    // On a chaotic simulator the forward-difference Jacobian can be
+    // dominated by scatter and the χ² surface rugged; then the ends do not
+    // rise by the 4 a quadratic χ² gives.
+    let mut ends = Vec::new();
+    for k in 0..names.len() {
+        let d = 2.0 * se_params[k] / widths[k];
+        for sign in [-1.0, 1.0] {
+            let mut v = u.clone();
+            v[k] = (u[k] + sign * d).clamp(0.0, 1.0);
+            ends.push(v);
+        }
+    }
+    let end_preds = pb.eval(&ends, "fit: interval check")?;
+    points_evaluated += ends.len();
+    for k in 0..names.len() {
+        let rise =
+            |i: usize| whiten(&end_preds[2 * k + i], &pb.measured, &used, &sigma).norm_squared() - chi2;
+        let (below, above) = (rise(0), rise(1));
+        if below.min(above) < 0.0 {
+            ident.warnings.push(format!(
+                "χ² is lower at {} ∓ 2 se than at the fit ({below:+.2}, {above:+.2}): the fit stopped short of the \
+                 minimum on a rugged χ² (simulation scatter); its interval is not reliable",
+                names[k]
+            ));
+        } else if below.min(above) < 1.0 {
+            ident.warnings.push(format!(
+                "χ² rises only {below:.2} / {above:.2} at {} ∓ 2 se (4 if quadratic): the linearised interval \
+                 understates the uncertainty",
+                names[k]
+            ));
+        }
+        ident.interval_check.push(IntervalCheck { parameter: names[k].clone(), below, above });
+    }
     let mut fitted = model.clone();
     let params = pb.params(&u);
     let mut free = Vec::new();
@@ -426,6 +486,7 @@ pub fn evaluate(
             condition_number: f64::NAN,
             correlations: Vec::new(),
             warnings: Vec::new(),
+            interval_check: Vec::new(),
         },
         sigma: used.iter().map(|&k| c.rows[k].sigma).collect(),
         z: used.iter().map(|&k| c.rows[k].z).collect(),

@@ -117,6 +117,16 @@ pub fn fit_markdown(f: &FitReport) -> String {
             s += "\n";
         }
     }
+    if !id.interval_check.is_empty() {
+        s += "\nInterval check, χ² rise at value ∓ 2 se (4 if χ² is quadratic): ";
+        let parts: Vec<String> = id
+            .interval_check
+            .iter()
+            .map(|c| format!("{} {:+.2} / {:+.2}", c.parameter, c.below, c.above))
+            .collect();
+        s += &parts.join("; ");
+        s += ".\n";
+    }
     for w in &id.warnings {
         s += &format!("\n**Warning:** {w}.\n");
     }
