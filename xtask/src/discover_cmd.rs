@@ -6,7 +6,6 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use calibration::{Cache, Runner};
 use clap::{Args, ValueEnum};
-use discovery::diagnose::Baseline;
 use discovery::synth::Plan;
 use discovery::{
     report, ClosedForm, DiagnoseOptions, DiscoverOptions, Engine, FitOptions, MeasurementSet, ModelSpec,
@@ -195,9 +194,9 @@ pub fn diagnose(a: Diagnose) -> anyhow::Result<()> {
         let (m, d) = load(&a.model, &a.data, reg)?;
         let base = if m.free.is_empty() {
             eprintln!("note: the model has no free parameter; testing it as it is, without a fit");
-            Baseline::evaluate(sim, &d, &m, reg, seeds)?
+            discovery::fit::evaluate(sim, &d, &m, reg, seeds)?
         } else {
-            Baseline::from_fit(&discovery::fit(sim, &d, &m, reg, &a.common.fit_options(seeds))?)
+            discovery::fit(sim, &d, &m, reg, &a.common.fit_options(seeds))?
         };
         let opts =
             DiagnoseOptions { alpha: a.alpha, refit: a.common.fit_options(seeds), ..Default::default() };

@@ -28,12 +28,11 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, Normal};
 
-use crate::compare::Comparison;
 use crate::effects::{EffectInfo, Registry};
 use crate::error::DiscoveryError;
 use crate::fit::{fit, FitOptions, FitReport};
 use crate::measurement::MeasurementSet;
-use crate::model_spec::{ModelSpec, ParamSet};
+use crate::model_spec::ParamSet;
 use crate::simulate::{predict, Prediction, Simulator};
 
 /// Options of [`diagnose`].
@@ -111,52 +110,6 @@ pub struct Diagnosis {
     pub skipped: Vec<String>,
 }
 
-/// What the tests start from: the model at its fitted point.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Baseline {
-    /// The model, free parameters at their fitted values.
-    pub model: ModelSpec,
-    /// Observation indices used.
-    pub used: Vec<usize>,
-    /// Their weights σ.
-    pub sigma: Vec<f64>,
-    /// Their whitened residuals z.
-    pub z: Vec<f64>,
-    /// Whitened Jacobian of the free parameters (may have no columns).
-    pub jacobian: Vec<Vec<f64>>,
-    /// The comparison at this point.
-    pub comparison: Comparison,
-    /// Seeds.
-    pub seeds: Vec<u64>,
-}
-
-impl Baseline {
-    /// From a fit.
-    pub fn from_fit(f: &FitReport) -> Self {
-        Self {
-            model: f.model.clone(),
-            used: f.used.clone(),
-            sigma: f.sigma.clone(),
-            z: f.z.clone(),
-            jacobian: f.jacobian.clone(),
-            comparison: f.comparison.clone(),
-            seeds: f.comparison.seeds.clone(),
-        }
-    }
-
-    /// A model with nothing to fit, evaluated as it is
-    /// ([`crate::fit::evaluate`]).
-    pub fn evaluate(
-        sim: &dyn Simulator,
-        set: &MeasurementSet,
-        model: &ModelSpec,
-        registry: &Registry,
-        seeds: &[u64],
-    ) -> Result<Self, DiscoveryError> {
-        Ok(Self::from_fit(&crate::fit::evaluate(sim, set, model, registry, seeds)?))
-    }
-}
-
 fn std_normal_sf(t: f64) -> f64 {
     Normal::new(0.0, 1.0).map_or(f64::NAN, |n| 1.0 - n.cdf(t))
 }
@@ -175,14 +128,17 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
     adj
 }
 
-/// Tests every candidate effect the baseline model lacks.
+/// Tests every candidate effect that the fitted model `base` lacks (a
+/// [`crate::fit()`] result, or [`crate::fit::evaluate`] for a model with
+/// nothing to fit).
 pub fn diagnose(
     sim: &dyn Simulator,
     set: &MeasurementSet,
-    base: &Baseline,
+    base: &FitReport,
     registry: &Registry,
     opts: &DiagnoseOptions,
 ) -> Result<Diagnosis, DiscoveryError> {
+    let seeds = &base.comparison.seeds;
     let mut skipped = Vec::new();
     let mut candidates: Vec<EffectInfo> = Vec::new();
     let names: Vec<String> = if opts.candidates.is_empty() {
@@ -212,7 +168,7 @@ pub fn diagnose(
     // All points in one batch (parallel); if a run fails, each candidate
     // alone, so that one effect the scenario cannot simulate (a bridge
     // longer than a periodic slice allows) is reported, not fatal.
-    let preds: Vec<Result<Prediction, String>> = match predict(sim, set, &points, &base.seeds, "diagnose") {
+    let preds: Vec<Result<Prediction, String>> = match predict(sim, set, &points, seeds, "diagnose") {
         Ok(p) => p.into_iter().map(Ok).collect(),
         Err(_) => points
             .iter()
@@ -223,7 +179,7 @@ pub fn diagnose(
                 } else {
                     format!("diagnose: {}", candidates[k - 1].name)
                 };
-                predict(sim, set, std::slice::from_ref(p), &base.seeds, &stage)
+                predict(sim, set, std::slice::from_ref(p), seeds, &stage)
                     .map(|mut v| v.remove(0))
                     .map_err(|e| e.to_string())
             })
@@ -325,7 +281,7 @@ pub fn diagnose(
     let confirm: Vec<usize> =
         (0..tests.len()).filter(|&k| tests[k].significant).take(opts.confirm_top).collect();
     if confirm.len() > 1 {
-        let refit_opts = FitOptions { seeds: base.seeds.clone(), ..opts.refit.clone() };
+        let refit_opts = FitOptions { seeds: seeds.clone(), ..opts.refit.clone() };
         for &k in &confirm {
             let start = if tests[k].estimate != 0.0 { tests[k].estimate } else { tests[k].effect.probe };
             let m = base.model.with_effect(&tests[k].effect, start)?;

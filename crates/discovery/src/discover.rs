@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::diagnose::{diagnose, Baseline, DiagnoseOptions, Diagnosis};
+use crate::diagnose::{diagnose, DiagnoseOptions, Diagnosis};
 use crate::effects::Registry;
 use crate::error::DiscoveryError;
 use crate::fit::{evaluate, fit, FitOptions, FitReport};
@@ -75,7 +75,7 @@ pub fn discover(
         } else {
             fit(sim, set, &current, registry, &opts.fit)?
         };
-        let d = diagnose(sim, set, &Baseline::from_fit(&f), registry, &opts.diagnose)?;
+        let d = diagnose(sim, set, &f, registry, &opts.diagnose)?;
         let next = d.detected.clone();
         let added_count = steps.iter().filter(|s: &&DiscoverStep| s.added.is_some()).count();
         current = f.model.clone();

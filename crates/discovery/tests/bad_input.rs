@@ -133,8 +133,7 @@ fn refusals_are_reported_not_crashed_on() {
     let e = with.with_effect(&jkr, 1.0).unwrap_err();
     assert!(e.to_string().contains("already in the model"), "{e}");
     // diagnose with a candidate the model has: skipped and said so.
-    let base =
-        discovery::diagnose::Baseline::evaluate(&ClosedForm::default(), &set, &with, &reg, &[1, 2]).unwrap();
+    let base = discovery::fit::evaluate(&ClosedForm::default(), &set, &with, &reg, &[1, 2]).unwrap();
     let opts = DiagnoseOptions { candidates: vec!["jkr".into(), "plasticity".into()], ..Default::default() };
     let d = discovery::diagnose(&ClosedForm::default(), &set, &base, &reg, &opts).unwrap();
     assert_eq!(d.skipped, vec!["jkr".to_string()]);

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use discovery::diagnose::{diagnose, Baseline};
+use discovery::diagnose::diagnose;
 use discovery::synth::{synth, Plan};
 use discovery::*;
 
@@ -92,7 +92,7 @@ fn no_hidden_effect_false_alarm_rate_is_the_stated_level() {
         let data = synth(&sim, &base, &plan, seed, &Noise::default(), &reg).unwrap();
         let f = fit(&sim, &data, &base, &reg, &FitOptions::default()).unwrap();
         let opts = DiagnoseOptions { confirm_top: 0, ..Default::default() };
-        let d = diagnose(&sim, &data, &Baseline::from_fit(&f), &reg, &opts).unwrap();
+        let d = diagnose(&sim, &data, &f, &reg, &opts).unwrap();
         scores.extend(d.ranked.iter().map(|t| t.statistic));
         alarms += d.detected.is_some() as u64;
     }

@@ -2,7 +2,7 @@
 //! (`fixtures/make_score.py`): in a linear model with known variance the
 //! score statistic equals the Wald z of the added regressor.
 
-use discovery::diagnose::{diagnose, holm, Baseline};
+use discovery::diagnose::{diagnose, holm};
 use discovery::*;
 use serde::Deserialize;
 
@@ -111,7 +111,7 @@ fn score_statistic_equals_the_statsmodels_wald_z() {
     let d = diagnose(
         &sim,
         &set,
-        &Baseline::from_fit(&f),
+        &f,
         &reg,
         &DiagnoseOptions {
             candidates: vec!["rolling_resistance".into(), "polydispersity".into()],

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use calibration::{Cache, Runner, Silent};
-use discovery::diagnose::{diagnose, Baseline};
+use discovery::diagnose::diagnose;
 use discovery::synth::{synth, Plan};
 use discovery::*;
 
@@ -29,7 +29,7 @@ fn hidden_wall_adhesion_is_detected_when_registered() {
     );
 
     // The base model (at the truth's base values: nothing to fit) misfits.
-    let b = Baseline::evaluate(&engine, &data, &base, &reg, &[1, 2, 3]).unwrap();
+    let b = discovery::fit::evaluate(&engine, &data, &base, &reg, &[1, 2, 3]).unwrap();
     assert!(b.comparison.p_value < 1e-3, "base misfit p = {}", b.comparison.p_value);
     let opts = DiagnoseOptions { confirm_top: 0, ..Default::default() };
     let d = diagnose(&engine, &data, &b, &reg, &opts).unwrap();
