@@ -163,27 +163,32 @@ impl Problem<'_> {
     }
 }
 
-/// Whitened residual of the used observations (NaN becomes 0 with a note
-/// left to the comparison).
+/// Whitened residual of the used observations (NaN where a run could not
+/// measure one).
 fn whiten(pred: &Prediction, measured: &[f64], used: &[usize], sigma: &[f64]) -> DVector<f64> {
-    DVector::from_iterator(
-        used.len(),
-        used.iter().zip(sigma).map(|(&k, s)| {
-            let z = (pred.mean[k] - measured[k]) / s;
-            if z.is_finite() {
-                z
-            } else {
-                0.0
-            }
-        }),
-    )
+    DVector::from_iterator(used.len(), used.iter().zip(sigma).map(|(&k, s)| (pred.mean[k] - measured[k]) / s))
 }
 
-/// Forward-difference Jacobian columns from the base and stepped points.
+/// χ² of a whitened residual; infinite when an observation measurable at
+/// the start is not measurable here, so that losing an observation never
+/// looks like fitting it.
+fn chi2_of(z: &DVector<f64>) -> f64 {
+    if z.iter().all(|v| v.is_finite()) {
+        z.norm_squared()
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Forward-difference Jacobian columns from the base and stepped points
+/// (0 where the stepped run could not measure an observation).
 fn jacobian(base: &DVector<f64>, stepped: &[DVector<f64>], steps: &[f64]) -> DMatrix<f64> {
     let mut j = DMatrix::zeros(base.len(), stepped.len());
     for (c, (col, h)) in stepped.iter().zip(steps).enumerate() {
-        j.set_column(c, &((col - base) / *h));
+        for r in 0..base.len() {
+            let d = (col[r] - base[r]) / *h;
+            j[(r, c)] = if d.is_finite() { d } else { 0.0 };
+        }
     }
     j
 }
@@ -334,7 +339,7 @@ pub fn fit(
         &steps,
     );
     let mut best_pred = start.clone();
-    let mut chi2 = z.norm_squared();
+    let mut chi2 = chi2_of(&z);
     let mut history = vec![chi2];
     let mut lambda = 1e-2;
     let mut iterations = 0;
@@ -360,7 +365,7 @@ pub fn fit(
         let preds = pb.eval(&batch, &format!("fit: iteration {iterations}"))?;
         points_evaluated += batch.len();
         let zt = whiten(&preds[0], &pb.measured, &used, &sigma);
-        let chi2_t = zt.norm_squared();
+        let chi2_t = chi2_of(&zt);
         if chi2_t < chi2 {
             rejections = 0;
             let drop = chi2 - chi2_t;
@@ -405,8 +410,7 @@ pub fn fit(
     let end_preds = pb.eval(&ends, "fit: interval check")?;
     points_evaluated += ends.len();
     for k in 0..names.len() {
-        let rise =
-            |i: usize| whiten(&end_preds[2 * k + i], &pb.measured, &used, &sigma).norm_squared() - chi2;
+        let rise = |i: usize| chi2_of(&whiten(&end_preds[2 * k + i], &pb.measured, &used, &sigma)) - chi2;
         let (below, above) = (rise(0), rise(1));
         if below.min(above) < 0.0 {
             ident.warnings.push(format!(
