@@ -137,18 +137,23 @@ impl<'a> Runner<'a> {
             }
         }
         let missing: Vec<usize> = (0..specs.len()).filter(|&i| found[i].is_none()).collect();
+        // Identical runs in one batch (three shear experiments under the
+        // same conditions) are computed once.
+        let keys: Vec<String> = missing.iter().map(|&i| specs[i].key()).collect();
+        let unique: Vec<usize> =
+            (0..missing.len()).filter(|&a| !keys[..a].contains(&keys[a])).map(|a| missing[a]).collect();
         if let Some(dir) = &self.emit_jobs {
-            if !missing.is_empty() {
-                write_jobs(dir, self.cache.dir(), missing.iter().map(|&i| &specs[i]))?;
+            if !unique.is_empty() {
+                write_jobs(dir, self.cache.dir(), unique.iter().map(|&i| &specs[i]))?;
                 return Err(CalibError::JobsEmitted {
                     stage: stage.into(),
-                    count: missing.len(),
+                    count: unique.len(),
                     dir: dir.display().to_string(),
                 });
             }
         }
         let computed: Vec<Result<Observables, CalibError>> = self.pool.install(|| {
-            missing
+            unique
                 .par_iter()
                 .map(|&i| {
                     let obs = execute(&specs[i])?;
@@ -159,8 +164,16 @@ impl<'a> Runner<'a> {
                 })
                 .collect()
         });
-        for (i, r) in missing.into_iter().zip(computed) {
-            found[i] = Some(r?);
+        let mut by_key = std::collections::HashMap::new();
+        for (i, r) in unique.iter().zip(computed) {
+            by_key.insert(specs[*i].key(), r?);
+        }
+        for (a, &i) in missing.iter().enumerate() {
+            if !unique.contains(&i) {
+                self.cached.fetch_add(1, Ordering::Relaxed);
+                self.progress.run_finished(true);
+            }
+            found[i] = Some(by_key[&keys[a]].clone());
         }
         Ok(found.into_iter().map(|o| o.expect("every run found or computed")).collect())
     }

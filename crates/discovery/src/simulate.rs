@@ -192,10 +192,13 @@ impl Simulator for Engine<'_> {
         seeds: &[u64],
         stage: &str,
     ) -> Result<Batch, DiscoveryError> {
+        // An experiment without observables (a recorded set-up) is not run.
+        let measured: Vec<&Experiment> =
+            set.experiments.iter().filter(|e| !e.observables.is_empty()).collect();
         let mut specs = Vec::new();
         for p in points {
             for &s in seeds {
-                for e in &set.experiments {
+                for e in &measured {
                     specs.push(self.spec(p, e, s));
                 }
             }
@@ -207,7 +210,7 @@ impl Simulator for Engine<'_> {
             let mut per_seed = Vec::with_capacity(seeds.len());
             for _ in seeds {
                 let mut v = Vec::new();
-                for e in &set.experiments {
+                for e in &measured {
                     v.extend(extract(e, it.next().expect("one result per spec")));
                 }
                 per_seed.push(v);

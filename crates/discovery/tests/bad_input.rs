@@ -139,3 +139,32 @@ fn refusals_are_reported_not_crashed_on() {
     assert_eq!(d.skipped, vec!["jkr".to_string()]);
     assert_eq!(d.ranked.len(), 1);
 }
+
+#[test]
+fn a_set_up_without_observables_is_not_simulated() {
+    // With job emission the runner writes the missing runs as job files
+    // and says how many, without simulating: the paper's set has five
+    // experiments; the furrow is a set-up without observables, and the
+    // three shear tests under the same conditions are one run.
+    let set = MeasurementSet::load(Path::new("../../data/measurements/paper.json")).unwrap();
+    assert!(set.experiment("furrow").unwrap().observables.is_empty());
+    let reg = Registry::new();
+    let model = ModelSpec {
+        description: String::new(),
+        effects: vec![],
+        parameters: Default::default(),
+        free: vec![],
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
+    let runner =
+        calibration::Runner::new(cache, 1, &calibration::Silent, Some(dir.path().join("jobs"))).unwrap();
+    let engine = Engine { runner: &runner, fidelity: scenarios::Fidelity::Test, registry: &reg };
+    match compare(&engine, &set, &model, &reg, &[1]) {
+        Err(DiscoveryError::Calib(calibration::CalibError::JobsEmitted { count, .. })) => {
+            assert_eq!(count, 2)
+        }
+        other => panic!("expected job files, got {other:?}"),
+    }
+    assert_eq!(std::fs::read_dir(dir.path().join("jobs")).unwrap().count(), 2);
+}
