@@ -51,9 +51,7 @@ pub struct SyntheticAngle {
 impl SyntheticAngle {
     fn run(&self, m: &SoilModel, seed: u64) -> Observables {
         let mut rng = seeded_rng::Rng::new(seed);
-        // Box-Muller from two uniforms.
-        let (u1, u2) = (rng.uniform().max(1e-300), rng.uniform());
-        let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+        let z = rng.normal();
         let g = m.soil_soil.surface_energy;
         let latent = self.intercept
             + self.slopes.iter().map(|(p, s)| s * p.get(m)).sum::<f64>()

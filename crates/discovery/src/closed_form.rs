@@ -128,12 +128,6 @@ fn heap(b: &Bulk, box_width: f64) -> Heap {
     Heap { height, tan, shape, runout }
 }
 
-/// Standard normal draw from a uniform pair.
-fn gauss(rng: &mut Rng) -> f64 {
-    let (u1, u2) = (rng.uniform().max(1e-300), rng.uniform());
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
-
 /// A seed stream per (seed, experiment, observable, station).
 fn stream(seed: u64, experiment: &str, observable: &str, station: usize) -> Rng {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -153,7 +147,7 @@ impl ClosedForm {
         for (k, &x) in stations.iter().enumerate() {
             let exact = self.exact(&b, e, &m.name, x);
             let mut rng = stream(seed, &e.name, &m.name, k);
-            let z = gauss(&mut rng);
+            let z = rng.normal();
             let sd =
                 if m.unit == "deg" { self.scatter.angle_deg } else { self.scatter.relative * exact.abs() };
             out.push(exact + sd * z);

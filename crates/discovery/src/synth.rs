@@ -161,12 +161,6 @@ impl Plan {
     }
 }
 
-/// Standard normal draw.
-fn gauss(rng: &mut seeded_rng::Rng) -> f64 {
-    let (u1, u2) = (rng.uniform().max(1e-300), rng.uniform());
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
-
 /// Simulates `plan` with `truth` and writes noisy data. Simulation seeds
 /// are derived from `seed` (so they differ from the seeds a fit uses).
 pub fn synth(
@@ -198,7 +192,7 @@ pub fn synth(
                     )));
                 }
                 let sd = noise.sd(&m.unit, v);
-                drawn.push((v + sd * gauss(&mut rng), (sd * sd + se * se).sqrt()));
+                drawn.push((v + sd * rng.normal(), (sd * sd + se * se).sqrt()));
                 k += 1;
             }
             if m.x.is_empty() {

@@ -43,6 +43,13 @@ impl Rng {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
+    /// A standard normal draw (Box-Muller, cosine branch, from two
+    /// uniforms; the first is kept away from 0).
+    pub fn normal(&mut self) -> f64 {
+        let (u1, u2) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+
     /// Uniform in [lo, hi).
     pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.uniform()
@@ -64,6 +71,19 @@ impl Rng {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn normal_draws_have_the_standard_moments() {
+        let mut r = Rng::new(7);
+        let n = 200_000;
+        let v: Vec<f64> = (0..n).map(|_| r.normal()).collect();
+        let m = v.iter().sum::<f64>() / n as f64;
+        let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64;
+        let kurt = v.iter().map(|x| (x - m).powi(4)).sum::<f64>() / n as f64 / (var * var);
+        // Standard errors: 1/√n = 0.0022 on the mean, √(2/n) = 0.0032 on
+        // the variance, √(24/n) = 0.011 on the kurtosis (3).
+        assert!(m.abs() < 0.01 && (var - 1.0).abs() < 0.015 && (kurt - 3.0).abs() < 0.06, "{m} {var} {kurt}");
+    }
 
     #[test]
     fn stream_is_fixed_for_a_seed() {
