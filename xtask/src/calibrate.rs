@@ -50,6 +50,19 @@ pub(crate) struct Bar {
     pub(crate) bar: ProgressBar,
 }
 
+impl Bar {
+    /// A bar expecting `runs` runs (stages extend it).
+    pub(crate) fn new(runs: u64) -> Self {
+        let bar = ProgressBar::new(runs);
+        bar.set_style(
+            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs, ETA {eta} — {msg}")
+                .expect("template")
+                .progress_chars("=> "),
+        );
+        Self { bar }
+    }
+}
+
 impl Progress for Bar {
     fn stage(&self, name: &str, runs: usize) {
         let need = self.bar.position() + runs as u64;
@@ -83,13 +96,7 @@ pub fn run(args: Calibrate) -> anyhow::Result<()> {
         + 24
         + cfg.surface.center_points
         + cfg.verify.seeds;
-    let bar = ProgressBar::new(estimate as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs, ETA {eta} — {msg}")
-            .expect("template")
-            .progress_chars("=> "),
-    );
-    let progress = Bar { bar };
+    let progress = Bar::new(estimate as u64);
     let runner = Runner::new(Cache::open(&args.cache)?, args.jobs, &progress, args.emit_jobs.clone())?;
     let report = calibrate(&cfg, args.fidelity.preset(), &runner);
     progress.bar.finish_and_clear();

@@ -11,7 +11,6 @@ use discovery::{
     report, ClosedForm, DiagnoseOptions, DiscoverOptions, Engine, FitOptions, MeasurementSet, ModelSpec,
     Noise, Registry, Simulator,
 };
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::calibrate::Bar;
 use crate::fidelity::Level;
@@ -121,16 +120,6 @@ pub struct Synth {
     common: Common,
 }
 
-fn bar() -> Bar {
-    let bar = ProgressBar::new(0);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs, ETA {eta} — {msg}")
-            .expect("template")
-            .progress_chars("=> "),
-    );
-    Bar { bar }
-}
-
 /// Runs `f` with the chosen simulator.
 fn with_simulator<T>(
     c: &Common,
@@ -141,7 +130,7 @@ fn with_simulator<T>(
     match c.simulator {
         SimulatorKind::ClosedForm => f(&ClosedForm::default(), &registry, &seeds),
         SimulatorKind::Engine => {
-            let progress = bar();
+            let progress = Bar::new(0);
             let runner = Runner::new(Cache::open(&c.cache)?, c.jobs, &progress, None)?;
             let engine = Engine { runner: &runner, fidelity: c.fidelity.preset(), registry: &registry };
             let out = f(&engine, &registry, &seeds);

@@ -42,7 +42,7 @@ pub use error::CalibError;
 pub use parameter::Parameter;
 pub use pipeline::{calibrate, calibrate_with, fidelity_name, Optimum, Report, VerificationReport};
 pub use record::RunRecord;
-pub use report_md::{write_furrow_report, write_report, ReportFiles};
+pub use report_md::{write_atomic, write_furrow_report, write_report, ReportFiles};
 pub use run_spec::{RunSpec, Scenario, SyntheticAngle, UserEffectValue, RESULTS_VERSION};
 pub use runner::{run_job, JobFile, Progress, RunStats, Runner, Silent};
 pub use verify_furrow::{

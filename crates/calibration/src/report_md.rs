@@ -19,7 +19,9 @@ pub struct ReportFiles {
     pub plots: Vec<PathBuf>,
 }
 
-fn write(path: &Path, text: &str) -> Result<(), CalibError> {
+/// Writes `text` to `path` atomically (a temporary file, then a rename), so
+/// an interrupted write never leaves half a report.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), CalibError> {
     let tmp = path.with_extension("tmp");
     std::fs::write(&tmp, text)
         .and_then(|_| std::fs::rename(&tmp, path))
@@ -31,7 +33,7 @@ pub fn write_report(report: &Report, dir: &Path) -> Result<ReportFiles, CalibErr
     std::fs::create_dir_all(dir)
         .map_err(|e| CalibError::Io { path: dir.display().to_string(), reason: e.to_string() })?;
     let json = dir.join("report.json");
-    write(&json, &serde_json::to_string_pretty(report).expect("report serializes"))?;
+    write_atomic(&json, &serde_json::to_string_pretty(report).expect("report serializes"))?;
     let mut files = vec![dir.join("pareto.svg"), dir.join("ascent.svg")];
     plots::pareto(report, &files[0])?;
     plots::ascent(report, &files[1])?;
@@ -41,7 +43,7 @@ pub fn write_report(report: &Report, dir: &Path) -> Result<ReportFiles, CalibErr
     files.push(r);
     files.extend(plots::contours(report, dir)?);
     let markdown = dir.join("report.md");
-    write(&markdown, &markdown_text(report))?;
+    write_atomic(&markdown, &markdown_text(report))?;
     Ok(ReportFiles { json, markdown, plots: files })
 }
 
@@ -238,7 +240,7 @@ pub fn write_furrow_report(
     std::fs::create_dir_all(dir)
         .map_err(|e| CalibError::Io { path: dir.display().to_string(), reason: e.to_string() })?;
     let json = dir.join("furrow_report.json");
-    write(&json, &serde_json::to_string_pretty(report).expect("report serializes"))?;
+    write_atomic(&json, &serde_json::to_string_pretty(report).expect("report serializes"))?;
     let plots = plots::furrow_sections(report, dir)?;
     let mut s = String::new();
     let _ = writeln!(s, "# Furrow verification\n");
@@ -294,6 +296,6 @@ pub fn write_furrow_report(
         let _ = writeln!(s, "![{name}]({name})");
     }
     let markdown = dir.join("furrow_report.md");
-    write(&markdown, &s)?;
+    write_atomic(&markdown, &s)?;
     Ok(ReportFiles { json, markdown, plots })
 }

@@ -140,8 +140,9 @@ impl<'a> Runner<'a> {
         // Identical runs in one batch (three shear experiments under the
         // same conditions) are computed once.
         let keys: Vec<String> = missing.iter().map(|&i| specs[i].key()).collect();
-        let unique: Vec<usize> =
-            (0..missing.len()).filter(|&a| !keys[..a].contains(&keys[a])).map(|a| missing[a]).collect();
+        let mut seen = std::collections::HashSet::new();
+        let first: Vec<bool> = keys.iter().map(|k| seen.insert(k.as_str())).collect();
+        let unique: Vec<usize> = (0..missing.len()).filter(|&a| first[a]).map(|a| missing[a]).collect();
         if let Some(dir) = &self.emit_jobs {
             if !unique.is_empty() {
                 write_jobs(dir, self.cache.dir(), unique.iter().map(|&i| &specs[i]))?;
@@ -164,16 +165,17 @@ impl<'a> Runner<'a> {
                 })
                 .collect()
         });
+        let unique_keys = (0..missing.len()).filter(|&a| first[a]).map(|a| keys[a].as_str());
         let mut by_key = std::collections::HashMap::new();
-        for (i, r) in unique.iter().zip(computed) {
-            by_key.insert(specs[*i].key(), r?);
+        for (k, r) in unique_keys.zip(computed) {
+            by_key.insert(k, r?);
         }
         for (a, &i) in missing.iter().enumerate() {
-            if !unique.contains(&i) {
+            if !first[a] {
                 self.cached.fetch_add(1, Ordering::Relaxed);
                 self.progress.run_finished(true);
             }
-            found[i] = Some(by_key[&keys[a]].clone());
+            found[i] = Some(by_key[keys[a].as_str()].clone());
         }
         Ok(found.into_iter().map(|o| o.expect("every run found or computed")).collect())
     }

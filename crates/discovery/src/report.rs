@@ -18,22 +18,19 @@ fn io(p: &Path, e: impl std::fmt::Display) -> DiscoveryError {
     DiscoveryError::Io { path: p.display().to_string(), reason: e.to_string() }
 }
 
-/// Writes `value` as pretty JSON, atomically (temporary file + rename).
+/// Writes `value` as pretty JSON, atomically.
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), DiscoveryError> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-    }
     let text = serde_json::to_string_pretty(value).map_err(|e| io(path, e))?;
-    let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, text + "\n").map_err(|e| io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| io(path, e))
+    write_text(path, &(text + "\n"))
 }
 
+/// Writes text atomically ([`calibration::write_atomic`]), creating the
+/// directory.
 fn write_text(path: &Path, text: &str) -> Result<(), DiscoveryError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     }
-    std::fs::write(path, text).map_err(|e| io(path, e))
+    Ok(calibration::write_atomic(path, text)?)
 }
 
 fn num(v: f64) -> String {

@@ -3,7 +3,7 @@
 //! [`ClosedForm`] surrogate) and [`Predictions`], the replicate mean and
 //! scatter of every observation of a measurement set.
 
-use calibration::{CalibError, RunSpec, Runner, Scenario, UserEffectValue};
+use calibration::{fidelity_name, CalibError, RunSpec, Runner, Scenario, UserEffectValue};
 use scenarios::{CollapseConfig, Fidelity, FurrowConfig, Observables, ShearConfig};
 
 use crate::catalog::ScenarioKind;
@@ -76,15 +76,6 @@ pub struct Engine<'a> {
     pub registry: &'a Registry,
 }
 
-/// The name of a fidelity preset.
-pub fn fidelity_name(f: Fidelity) -> &'static str {
-    match f {
-        Fidelity::Paper => "paper",
-        Fidelity::Quick => "quick",
-        Fidelity::Test => "test",
-    }
-}
-
 impl Engine<'_> {
     /// The scenario config of an experiment at this fidelity, with the
     /// experiment's applied conditions.
@@ -125,7 +116,7 @@ impl Engine<'_> {
         RunSpec {
             label: format!("{} seed {seed}", e.name),
             scenario: self.scenario(e),
-            fidelity: fidelity_name(self.fidelity).into(),
+            fidelity: fidelity_name(self.fidelity),
             model: soil_model(p),
             seed,
             user_effects: user,
