@@ -14,7 +14,7 @@ use crate::parameter::Parameter;
 
 /// Bumped whenever a change to the engine or scenarios changes results, so
 /// that old cache entries are not reused.
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r6");
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r7");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

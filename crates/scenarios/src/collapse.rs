@@ -6,8 +6,11 @@
 //! floor and comes to rest; the angle of repose is the slope of its free
 //! surface (method in `surface.rs`), 90° when the block stands: its front
 //! moved less than two profile stations (10 mm by default) past the wall,
-//! or it ends in a vertical face (a block that slid without slumping), or
-//! its face is too steep to hold three stations of slope.
+//! or it ends in a vertical face with its top intact up to the wall (a
+//! block that slid without slumping), or its face is too steep to hold
+//! three stations of slope. The flow ends when the kinetic energy says
+//! rest or the measured shape (surface heights, angle, verdict) stopped
+//! changing over a window.
 
 use dem_contact::{ContactLaw, Vec3};
 use dem_engine::observe::SettleDetector;
@@ -18,7 +21,9 @@ use serde::{Deserialize, Serialize};
 use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
 use crate::observables::{Observables, Profile, Provenance};
 use crate::soil::{SoilModel, WALL};
-use crate::surface::{ends_in_a_face, slope_angle, surface_profile};
+use crate::surface::{
+    ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile,
+};
 use crate::ScenarioError;
 
 /// How the lateral wall goes.
@@ -73,20 +78,30 @@ pub struct CollapseConfig {
     pub settle_max_time: f64,
     /// Shortest and longest flow time after the release (s).
     pub flow_time: (f64, f64),
-    /// The heap is also at rest when no station of its surface profile, nor
-    /// its front, moved more than `rest_tolerance` (m) over `rest_window`
-    /// (s): the measured shape has stopped changing even if a few grains
-    /// still creep (the kinetic-energy detector alone can wait for them
-    /// until `flow_time.1`).
+    /// The heap is also at rest when its measured shape stopped changing
+    /// over `rest_window` (s): the mean absolute change of the surface
+    /// heights over the occupied stations and the move of the front (the
+    /// farthest grain) are below `rest_tolerance` (m),
+    /// the angle moved less than `rest_angle_tolerance` (°) and the verdict
+    /// (heap or standing block) is unchanged. The kinetic-energy detector
+    /// alone waits for every grain: cohesive heaps keep a few grains
+    /// jittering (about 2 mm/s) long after their shape is fixed.
     pub rest_window: f64,
-    /// See `rest_window` (m).
+    /// See `rest_window` (m). Default 0.25 mm (a tenth of a radius).
     pub rest_tolerance: f64,
+    /// See `rest_window` (°). Default 0.2°.
+    #[serde(default = "default_rest_angle_tolerance")]
+    pub rest_angle_tolerance: f64,
     /// Station width of the surface profile (m).
     pub station_width: f64,
     /// Band of the maximum height over which the slope is fitted.
     pub slope_band: (f64, f64),
     /// Time step (s); `None`: 20 % of the Rayleigh step.
     pub time_step: Option<f64>,
+}
+
+fn default_rest_angle_tolerance() -> f64 {
+    0.2
 }
 
 impl CollapseConfig {
@@ -105,7 +120,8 @@ impl CollapseConfig {
             settle_max_time: 2.0,
             flow_time: (0.2, 3.0),
             rest_window: 0.1,
-            rest_tolerance: 0.5e-3,
+            rest_tolerance: 0.25e-3,
+            rest_angle_tolerance: default_rest_angle_tolerance(),
             station_width: 5e-3,
             slope_band: (0.2, 0.8),
             time_step: None,
@@ -165,6 +181,9 @@ impl CollapseConfig {
         if !(self.rest_window > 0.0 && self.rest_tolerance > 0.0) {
             return bad("rest_window", "rest_window and rest_tolerance must be > 0".into());
         }
+        if !(self.rest_angle_tolerance.is_finite() && self.rest_angle_tolerance > 0.0) {
+            return bad("rest_angle_tolerance", format!("{} must be > 0", self.rest_angle_tolerance));
+        }
         if let Release::Lift { speed } = self.release {
             if !(speed.is_finite() && speed > 0.0) {
                 return bad("release.speed", format!("{speed} must be > 0"));
@@ -174,6 +193,45 @@ impl CollapseConfig {
             return bad("slope_band", "must satisfy 0 <= low < high <= 1".into());
         }
         Ok(())
+    }
+}
+
+/// What the surface shows: a heap with its slope angle (°), or a block
+/// that stands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Verdict {
+    Heap(f64),
+    Stands,
+    /// Neither: too few slope stations and a front far out (a cohesive
+    /// slab that broke off); the angle is reported missing (NaN).
+    Unmeasured,
+}
+
+/// Reads a surface profile and the front (the farthest particle's edge).
+///
+/// The block stands when the front moved less than two stations past the
+/// wall: the station grid cannot resolve a slope there, and a few grains
+/// dropping off a vertical face are not a heap. It also stands when it slid
+/// forward without slumping: its profile ends in a vertical face before it
+/// reaches the slope band's lower edge and its top is intact up to the
+/// wall. A mass that lost its top before the wall slumped, and its surface
+/// is measured as a heap even if the slid part ends in a face. A slope too
+/// steep to hold three stations in the band is steeper than the band can
+/// measure: by the paper's convention (its Tables 3 and 6) that is a
+/// standing block too, when the front is near the wall; with the front
+/// further out the angle is missing.
+fn verdict(cfg: &CollapseConfig, profile: &SurfaceProfile, front: f64, r: f64) -> Verdict {
+    let l = cfg.box_length;
+    let two_stations = 2.0 * cfg.station_width.max(2.0 * r);
+    let slid_intact =
+        ends_in_a_face(profile, cfg.slope_band.0, l) && top_intact_to(profile, cfg.slope_band.1, l);
+    if front < l + two_stations || slid_intact {
+        return Verdict::Stands;
+    }
+    match slope_angle(profile, cfg.slope_band.0, cfg.slope_band.1, l) {
+        Some(a) => Verdict::Heap(a),
+        None if front < l + 2.5 * two_stations => Verdict::Stands,
+        None => Verdict::Unmeasured,
     }
 }
 
@@ -284,6 +342,7 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     // changing over a window, or the longest flow time.
     let window_steps = ((cfg.rest_window / sim.time_step()).ceil() as u64).max(every);
     let mut last = measure(&sim);
+    let mut last_verdict = verdict(cfg, &last.1, last.0, r);
     let mut last_time = sim.time();
     let mut rest = RestReason::None;
     while sim.time() < t_release + cfg.flow_time.1 {
@@ -295,46 +354,35 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
         }
         if sim.step_count() % window_steps < every {
             let now = measure(&sim);
-            let moved = now
-                .1
-                .h
-                .iter()
-                .zip(&last.1.h)
-                .map(|(a, b)| match (a.is_nan(), b.is_nan()) {
-                    (true, true) => 0.0,
-                    (false, false) => (a - b).abs(),
-                    _ => f64::INFINITY,
-                })
-                .fold((now.0 - last.0).abs(), f64::max);
+            let now_verdict = verdict(cfg, &now.1, now.0, r);
+            let same = match (now_verdict, last_verdict) {
+                (Verdict::Stands, Verdict::Stands) | (Verdict::Unmeasured, Verdict::Unmeasured) => true,
+                (Verdict::Heap(a), Verdict::Heap(b)) => (a - b).abs() < cfg.rest_angle_tolerance,
+                _ => false,
+            };
             let spanned = sim.time() - last_time >= cfg.rest_window * 0.999;
-            if elapsed >= cfg.flow_time.0 && spanned && moved < cfg.rest_tolerance {
+            if elapsed >= cfg.flow_time.0
+                && spanned
+                && same
+                && mean_change(&now.1, &last.1) < cfg.rest_tolerance
+                && (now.0 - last.0).abs() < cfg.rest_tolerance
+            {
                 rest = RestReason::ShapeFrozen;
                 break;
             }
             last = now;
+            last_verdict = now_verdict;
             last_time = sim.time();
         }
     }
     let p = sim.particles();
     let (front, profile) = measure(&sim);
-    // The block stands when the front moved less than two stations past
-    // the wall: the station grid cannot resolve a slope there, and a few
-    // grains dropping off a vertical face are not a heap. A face that moved
-    // a little further but is too steep to hold three stations in the
-    // slope band is steeper than the band can measure: by the paper's
-    // convention (its Tables 3 and 6) that is a standing block too.
-    // A block that slid forward without slumping keeps a vertical face: its
-    // profile ends before it reaches the slope band's lower edge. It did
-    // not form a heap, and by the same convention it stands.
-    let two_stations = 2.0 * cfg.station_width.max(2.0 * r);
-    let mut stands = front < l + two_stations || ends_in_a_face(&profile, cfg.slope_band.0, l);
-    let mut angle = if stands { None } else { slope_angle(&profile, cfg.slope_band.0, cfg.slope_band.1, l) };
-    if angle.is_none() && front < l + 2.5 * two_stations {
-        stands = true;
-    }
-    if stands {
-        angle = Some(90.0);
-    }
+    let v = verdict(cfg, &profile, front, r);
+    let (stands, angle) = match v {
+        Verdict::Stands => (true, 90.0),
+        Verdict::Heap(a) => (false, a),
+        Verdict::Unmeasured => (false, f64::NAN),
+    };
     let inputs = serde_json::json!({ "model": model, "config": cfg });
     let mut obs = Observables::new(Provenance {
         scenario: "lateral-wall collapse".into(),
@@ -343,7 +391,7 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
         code_version: env!("CARGO_PKG_VERSION").into(),
         inputs,
     });
-    obs.scalar("angle_of_repose", angle.unwrap_or(f64::NAN), "deg");
+    obs.scalar("angle_of_repose", angle, "deg");
     obs.scalar("stands", if stands { 1.0 } else { 0.0 }, "");
     obs.scalar("runout_length", (front - l).max(0.0), "m");
     obs.scalar("time_to_rest", sim.time() - t_release, "s");

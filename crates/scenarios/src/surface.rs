@@ -135,3 +135,47 @@ pub fn ends_in_a_face(p: &SurfaceProfile, low_fraction: f64, peak_before: f64) -
     }
     true
 }
+
+/// Whether the top of the soil is intact from the profile's peak at
+/// x ≤ `x_end` up to `x_end` (the removed wall): no station in between
+/// that holds soil is lower than `fraction` of the peak (an empty station
+/// is a gap the grid sees no grain in, not a fallen top). A block that slid
+/// forward keeps its top; one that slumped has lost it before the wall.
+pub fn top_intact_to(p: &SurfaceProfile, fraction: f64, x_end: f64) -> bool {
+    let inside = |i: &usize| p.x[*i] <= x_end;
+    let Some(imax) = (0..p.x.len()).filter(inside).filter(|&i| !p.h[i].is_nan()).fold(
+        None,
+        |a: Option<usize>, i| match a {
+            Some(b) if p.h[b] >= p.h[i] => a,
+            _ => Some(i),
+        },
+    ) else {
+        return false;
+    };
+    let hmax = p.h[imax];
+    (imax..p.x.len()).filter(inside).all(|i| p.h[i].is_nan() || p.h[i] >= fraction * hmax)
+}
+
+/// Mean absolute change of the surface height between two profiles on the
+/// same stations (m), over the stations that hold soil in either; a
+/// station that filled or emptied counts its whole height. A single grain
+/// hopping on the surface moves this mean by a fraction of its size, where
+/// the largest change per station would see the whole grain.
+pub fn mean_change(a: &SurfaceProfile, b: &SurfaceProfile) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (ha, hb) in a.h.iter().zip(&b.h) {
+        let d = match (ha.is_nan(), hb.is_nan()) {
+            (true, true) => continue,
+            (false, false) => (ha - hb).abs(),
+            (false, true) => ha.abs(),
+            (true, false) => hb.abs(),
+        };
+        sum += d;
+        n += 1;
+    }
+    if n == 0 {
+        0.0
+    } else {
+        sum / n as f64
+    }
+}

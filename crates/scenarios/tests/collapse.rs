@@ -135,4 +135,49 @@ fn a_block_that_slid_ends_in_a_face_and_a_heap_does_not() {
     let radii = vec![rad; block.len()];
     let p = surface_profile(&block, &radii, (0.0, 0.2), 2.5e-3, (0.0, 0.03), 3);
     assert!(ends_in_a_face(&p, 0.2, 0.13));
+    assert!(top_intact_to(&p, 0.8, 0.13), "a slid block keeps its top up to the wall");
+}
+
+/// A cohesive mass that slumped (its top fell from 80 to 55 mm before the
+/// wall at 0.13 m) and slid out ending in a 30 mm face is a heap, not a
+/// standing block: its profile ends in a face but its top is not intact.
+/// The profile is the shape the quick collapse produced at γ = 0.88 J/m²
+/// (the calibration's ascent, results version r6 counted it as standing).
+#[test]
+fn a_slumped_mass_that_ends_in_a_face_is_a_heap() {
+    let mm = [
+        83, 83, 81, 83, 84, 84, 83, 81, 79, 81, 81, 79, 78, 76, 77, 76, 75, 70, 58, 56, 60, 63, 61, 58, 53,
+        49, 46, 46, 47, 38, 38, 39, 38, 36, 33, 33, 29,
+    ];
+    let mut x: Vec<f64> = (0..56).map(|i| (i as f64 + 0.5) * 5e-3).collect();
+    let mut h: Vec<f64> = vec![f64::NAN; 56];
+    for (i, v) in mm.iter().enumerate() {
+        h[i] = *v as f64 * 1e-3;
+    }
+    let p = SurfaceProfile { x: std::mem::take(&mut x), h };
+    assert!(ends_in_a_face(&p, 0.2, 0.13));
+    assert!(!top_intact_to(&p, 0.8, 0.13));
+    let a = slope_angle(&p, 0.2, 0.8, 0.13).expect("the slumped part holds a slope");
+    // An independent least-squares line through the band's stations
+    // (heights 30.1-67.2 mm after the 84 mm peak at station 4).
+    let pts: Vec<(f64, f64)> = (5..37)
+        .filter(|&i| mm[i] as f64 <= 0.8 * 84.0)
+        .map(|i| ((i as f64 + 0.5) * 5.0, mm[i] as f64))
+        .collect();
+    let n = pts.len() as f64;
+    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let b = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    assert!((a - (-b).atan().to_degrees()).abs() < 1e-9, "{a}");
+    assert!(a > 10.0 && a < 30.0, "{a}");
+}
+
+#[test]
+fn mean_change_counts_filled_and_emptied_stations() {
+    let x = vec![0.0, 1.0, 2.0, 3.0];
+    let a = SurfaceProfile { x: x.clone(), h: vec![1.0, 2.0, f64::NAN, f64::NAN] };
+    let b = SurfaceProfile { x, h: vec![1.5, 2.0, 0.3, f64::NAN] };
+    // |0.5| + 0 + 0.3 over the three stations holding soil in either.
+    assert!((mean_change(&a, &b) - 0.8 / 3.0).abs() < 1e-15);
+    assert_eq!(mean_change(&a, &a), 0.0);
 }
