@@ -32,7 +32,7 @@ fn config() -> CalibrationConfig {
     c.ascent.refinements = 1;
     c.ascent.max_extensions = 2;
     c.surface.center_points = 3;
-    c.surface.max_shrinks = 0;
+    c.surface.max_shrinks = 1;
     c.verify.seeds = 2;
     c
 }

@@ -10,7 +10,9 @@
 //! tests; the least-squares ANOVA through the 90.00 values is kept in the
 //! report for comparison and marked as biased. When so many stand that the
 //! censored fit cannot estimate the quadratic, the region is halved about
-//! its centre and the design rerun (`max_shrinks` times). The solve finds
+//! the mean coded position of the runs that formed heaps (inside the old
+//! region; its centre when none did) and the design rerun (`max_shrinks`
+//! times). The solve finds
 //! the settings whose predicted angle is the target, nearest the centre
 //! first (`rsm::hit_target_with`).
 
@@ -150,7 +152,20 @@ pub fn run_surface(
         let censored = runs.iter().filter(|r| r.stands).count();
         let x: Vec<Vec<f64>> = ok.iter().map(|&i| design.runs[i].clone()).collect();
         let y: Vec<f64> = ok.iter().map(|&i| runs[i].angle_deg).collect();
-        let fitted = fit_surface(cfg, &factors, &x, &y, censored);
+        let mut fitted = fit_surface(cfg, &factors, &Model::quadratic(k), &x, &y, censored);
+        if fitted.is_err() && shrinks >= cfg.surface.max_shrinks {
+            // No shrink left: the heaps may still estimate a plane.
+            if let Ok(mut f) = fit_surface(cfg, &factors, &Model::linear(k), &x, &y, censored) {
+                notes.push(format!(
+                    "{censored} of {} runs stood: too few heaps for the quadratic, so the surface is a plane \
+                     (main effects only) fitted to what the heaps can estimate; treat its optimum as a direction, \
+                     not a point",
+                    runs.len()
+                ));
+                f.method = format!("{}, main effects only", f.method);
+                fitted = Ok(f);
+            }
+        }
         match fitted {
             Ok(fit) => {
                 let solutions = solve(cfg, &factors, &fit)?;
@@ -174,16 +189,42 @@ pub fn run_surface(
                 });
             }
             Err(e) if shrinks < cfg.surface.max_shrinks => {
+                // Halve the region about the mean coded position of the
+                // runs that formed heaps (kept inside the old region): the
+                // region moves away from the standing blocks. With no heap
+                // at all, about its centre.
+                let heaps: Vec<usize> = ok.iter().copied().filter(|&i| !runs[i].stands).collect();
+                let centre: Vec<f64> = (0..k)
+                    .map(|j| {
+                        if heaps.is_empty() {
+                            0.0
+                        } else {
+                            let m =
+                                heaps.iter().map(|&i| design.runs[i][j]).sum::<f64>() / heaps.len() as f64;
+                            m.clamp(-0.5, 0.5)
+                        }
+                    })
+                    .collect();
+                let shown: Vec<String> = centre.iter().map(|c| format!("{c:+.2}")).collect();
                 notes.push(format!(
                     "{censored} of {} runs stood and the surface cannot be estimated ({e}): the region is halved \
-                     about its centre and the design rerun",
-                    runs.len()
+                     about coded ({}), {}, and the design rerun",
+                    runs.len(),
+                    shown.join(", "),
+                    if heaps.is_empty() {
+                        "its centre: no run formed a heap".to_string()
+                    } else {
+                        format!("the mean position of the {} runs that formed heaps", heaps.len())
+                    }
                 ));
                 factors = factors
                     .iter()
-                    .map(|f| {
-                        let (c, h) = (0.5 * (f.low + f.high), 0.25 * (f.high - f.low));
-                        FactorSpec { low: c - h, high: c + h, ..f.clone() }
+                    .zip(&centre)
+                    .map(|(f, c)| {
+                        let (lo, hi) = f.scale_range();
+                        let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+                        let m = mid + c * half;
+                        f.with_scale_range(m - 0.5 * half, m + 0.5 * half)
                     })
                     .collect();
                 abandoned.extend(runs);
@@ -202,15 +243,14 @@ pub fn run_surface(
 fn fit_surface(
     cfg: &CalibrationConfig,
     factors: &[FactorSpec],
+    full: &Model,
     x: &[Vec<f64>],
     y: &[f64],
     censored: usize,
 ) -> Result<SurfaceFit, CalibError> {
-    let k = factors.len();
-    let full = Model::quadratic(k);
     let alpha = cfg.surface.alpha_out;
     if censored == 0 {
-        let red = backward_eliminate(&full, x, y, alpha)?;
+        let red = backward_eliminate(full, x, y, alpha)?;
         let f = red.fit;
         let an = anova(&f)?;
         // A log-scale factor's equation is in ln(value).
@@ -236,7 +276,7 @@ fn fit_surface(
             predicted: f.fitted.clone(),
         });
     }
-    let (f, removed) = censored_backward_eliminate(&full, x, y, 90.0, alpha)?;
+    let (f, removed) = censored_backward_eliminate(full, x, y, 90.0, alpha)?;
     let tests = lr_tests(&f)?;
     let biased = rsm::fit(&f.model, x, y).ok().and_then(|g| anova(&g).ok());
     Ok(SurfaceFit {

@@ -66,9 +66,16 @@ impl Model {
         Ok(Self { k, terms })
     }
 
-    /// The formula text of this model (without the intercept).
+    /// The formula text of this model (without the intercept; `1` when the
+    /// intercept is all there is), which [`Model::parse`] reads back.
     pub fn formula(&self) -> String {
-        self.terms.iter().filter(|t| !t.is_intercept()).map(Term::name).collect::<Vec<_>>().join(" + ")
+        let f =
+            self.terms.iter().filter(|t| !t.is_intercept()).map(Term::name).collect::<Vec<_>>().join(" + ");
+        if f.is_empty() {
+            "1".into()
+        } else {
+            f
+        }
     }
 
     /// Every term of degree 1 to `degree`, in Design-Expert's order.

@@ -101,6 +101,14 @@ fn standard_quadratic_model_is_the_formula_one() {
 }
 
 #[test]
+fn an_intercept_only_model_round_trips_through_its_formula() {
+    let mut m = rsm::Model::linear(2);
+    m = m.without(2).without(1);
+    assert_eq!(m.formula(), "1");
+    assert_eq!(rsm::Model::parse(&m.formula(), 2).unwrap(), m);
+}
+
+#[test]
 fn fit_summary_sequential_sums_add_up_to_the_statsmodels_quadratic_model() {
     let (x, y) = table6();
     let s = rsm::fit_summary(4, &x, &y).unwrap();
