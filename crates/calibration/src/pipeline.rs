@@ -101,8 +101,10 @@ fn findings(
                 "No run of the campaign formed a heap steeper than {top:.1}° ({} heaps, {standing} standing blocks): \
                  with this contact model the collapse jumps from a heap of at most about {top:.0}° to a block that \
                  stands, and the {t}° target lies in that jump. A smooth surface fitted across it can pass through \
-                 {t}°, the simulations do not. The model lacks an effect that makes steep cohesive heaps (issue 7's \
-                 diagnosis is built for this), or the quick fidelity cannot resolve them (docs/collapse-fidelity.md).",
+                 {t}°, the simulations do not. The paper's own EDEM runs show the same jump (`cargo xtask \
+                 paper-check`: none of its 47 simulated angles lies between 30.16° and 87.09°). The model lacks an \
+                 effect that makes steep cohesive heaps (`cargo xtask diagnose` tests candidates), or the fidelity \
+                 cannot resolve them (docs/collapse-fidelity.md).",
                 measured.len()
             ));
         }

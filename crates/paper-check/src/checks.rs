@@ -486,8 +486,42 @@ pub fn run_checks(d: &PaperData) -> Vec<Check> {
     steepest_checks(d, &mut out);
     anova_checks(d, &mut out);
     optimum_checks(d, &mut out);
+    gap_checks(d, &mut out);
     furrow_checks(d, &mut out);
     out
+}
+
+/// Did any of the paper's own simulations come near the measured angle?
+/// Every simulated angle it prints (Tables 3, 5 and 6) is either a heap or
+/// a block that (nearly) stands; the measured angle is compared with the
+/// nearest of them, and the largest gap around it is named.
+fn gap_checks(d: &PaperData, out: &mut Vec<Check>) {
+    let mut all: Vec<f64> = d.table3_plackett_burman_runs.r1_deg.clone();
+    all.extend(d.table5_steepest_ascent.rows.iter().map(|r| r[4]));
+    all.extend(d.table6.iter().map(|r| r[4]));
+    all.sort_by(f64::total_cmp);
+    let m = d.scalars.measured_angle_deg;
+    let below = all.iter().copied().filter(|v| *v <= m).fold(f64::NAN, f64::max);
+    let above = all.iter().copied().filter(|v| *v >= m).fold(f64::NAN, f64::min);
+    let nearest = if (m - below).abs() <= (above - m).abs() || above.is_nan() { below } else { above };
+    let standing = all.iter().filter(|v| **v >= 89.995).count();
+    out.push(
+        Check::compare_within(
+            "simulations.near_target",
+            "the paper's simulated angle nearest the measured one (Tables 3, 5, 6; within 10 %)",
+            m,
+            nearest,
+            0.1 * m,
+            "",
+        )
+        .because(format!(
+            "none of the paper's {} simulated angles lies within {:.1}° of the measured {m}°: the steepest heap is \
+             {below:.2}°, the next value {above:.2}°, and {standing} are 90° (the block stood); the model jumps from a \
+             heap to a standing block, and the measured angle lies in the jump its simulations never visited",
+            all.len(),
+            (nearest - m).abs(),
+        )),
+    );
 }
 
 /// The furrow set-up: does the stated particle count fill the stated bin

@@ -86,3 +86,15 @@ fn the_furrow_bin_cannot_be_filled_by_the_stated_particles() {
     assert_eq!(f.paper, Some(90.0));
     assert_eq!(f.verdict, Verdict::NotReproduced);
 }
+
+#[test]
+fn no_simulation_of_the_paper_comes_near_its_measured_angle() {
+    let c = checks();
+    let g = get(&c, "simulations.near_target");
+    // Table 3's largest heap is 19.79°, Table 5's 24.1°, Table 6's 30.16°;
+    // above 53° the first is Table 6's 87.09° (run 2).
+    assert_eq!(g.ours, Some(30.16));
+    assert_eq!(g.verdict, Verdict::NotReproduced);
+    assert!(g.reason.contains("47 simulated angles") && g.reason.contains("87.09"), "{}", g.reason);
+    assert!(g.reason.contains("18 are 90°"), "{}", g.reason);
+}
