@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use anyhow::Context;
 use clap::Args;
 use scenarios::{run_collapse, CollapseConfig};
 
@@ -19,14 +20,29 @@ pub struct Collapse {
     /// Seed of the particle factory.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Collapse set-up as JSON (scenarios::CollapseConfig), replacing the
+    /// preset; `--fidelity` then only names it in the output.
+    #[arg(long)]
+    config: Option<PathBuf>,
 }
 
 pub fn run(args: Collapse) -> anyhow::Result<()> {
     let model = load_model(args.model.as_deref())?;
     let f = args.fidelity.preset();
     let t0 = std::time::Instant::now();
-    let mut obs = run_collapse(&model, &CollapseConfig::preset(f), args.seed)?;
-    obs.provenance.fidelity = format!("{f:?}").to_lowercase();
+    let cfg = match &args.config {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let c: CollapseConfig = serde_json::from_str(&text)
+                .with_context(|| format!("{}: not a collapse config", p.display()))?;
+            c.validate().with_context(|| format!("{}", p.display()))?;
+            c
+        }
+        None => CollapseConfig::preset(f),
+    };
+    let mut obs = run_collapse(&model, &cfg, args.seed)?;
+    obs.provenance.fidelity =
+        if args.config.is_some() { "custom".into() } else { format!("{f:?}").to_lowercase() };
     obs.scalar("wall_clock_seconds", t0.elapsed().as_secs_f64(), "s");
     obs.profiles.clear();
     println!("{}", serde_json::to_string(&obs.scalars)?);

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
 use crate::observables::{Observables, Profile, Provenance};
-use crate::soil::{SoilModel, WALL};
+use crate::soil::{SoilModel, MIRROR, WALL};
 use crate::surface::{
     ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile,
 };
@@ -64,6 +64,12 @@ pub struct CollapseConfig {
     pub box_height: f64,
     /// Treat y as periodic (a slice of an infinitely wide box).
     pub periodic_width: bool,
+    /// The side wall at y = `box_width` is a symmetry plane (frictionless,
+    /// no rolling resistance, no cohesion: [`crate::soil::MIRROR`]), so the
+    /// box is one half of a box twice as wide with its real side wall at
+    /// y = 0. Not with `periodic_width`. Default: false.
+    #[serde(default)]
+    pub mirror_far_side: bool,
     /// Particle radius (m).
     pub particle_radius: f64,
     /// Number of particles.
@@ -112,6 +118,7 @@ impl CollapseConfig {
             box_width: 0.10,
             box_height: 0.10,
             periodic_width: false,
+            mirror_far_side: false,
             particle_radius: 2.5e-3,
             particles: 8000,
             runout_length: 0.15,
@@ -180,6 +187,9 @@ impl CollapseConfig {
         }
         if !(self.rest_window > 0.0 && self.rest_tolerance > 0.0) {
             return bad("rest_window", "rest_window and rest_tolerance must be > 0".into());
+        }
+        if self.mirror_far_side && self.periodic_width {
+            return bad("mirror_far_side", "a periodic width has no side walls to mirror".into());
         }
         if !(self.rest_angle_tolerance.is_finite() && self.rest_angle_tolerance > 0.0) {
             return bad("rest_angle_tolerance", format!("{} must be > 0", self.rest_angle_tolerance));
@@ -302,7 +312,8 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;
     if !cfg.periodic_width {
         sim.add_wall(Wall::plane("side-0", Vec3::zeros(), Vec3::y(), WALL))?;
-        sim.add_wall(Wall::plane("side-1", Vec3::new(0.0, w, 0.0), -Vec3::y(), WALL))?;
+        let far = if cfg.mirror_far_side { MIRROR } else { WALL };
+        sim.add_wall(Wall::plane("side-1", Vec3::new(0.0, w, 0.0), -Vec3::y(), far))?;
     }
     let lateral = match cfg.release {
         Release::Remove => sim.add_wall(Wall::plane("lateral", Vec3::new(l, 0.0, 0.0), -Vec3::x(), WALL))?,

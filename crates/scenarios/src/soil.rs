@@ -8,6 +8,10 @@ use serde::{Deserialize, Serialize};
 pub const SOIL: u16 = 0;
 /// Material index of the walls (PMMA box, steel opener).
 pub const WALL: u16 = 1;
+/// Material index of a symmetry plane: the wall material with the soil's
+/// restitution against walls but no friction, rolling resistance or
+/// cohesion, so that it carries no shear (the mid-plane of a symmetric box).
+pub const MIRROR: u16 = 2;
 
 /// A DEM soil model: what calibration tunes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -57,7 +61,8 @@ impl Default for SoilModel {
 }
 
 impl SoilModel {
-    /// The engine's material table: soil is 0, walls are 1.
+    /// The engine's material table: soil is 0, walls are 1, a symmetry
+    /// plane is 2 ([`MIRROR`]).
     pub fn table(&self) -> Result<MaterialTable, EngineError> {
         self.soil.validate()?;
         self.wall.validate()?;
@@ -72,6 +77,16 @@ impl SoilModel {
         t.add(self.wall);
         t.set_pair(SOIL, WALL, self.soil_wall);
         t.set_pair(WALL, WALL, self.soil_wall);
+        t.add(self.wall);
+        let smooth = PairCoefficients {
+            static_friction: 0.0,
+            rolling_friction: 0.0,
+            surface_energy: 0.0,
+            ..self.soil_wall
+        };
+        t.set_pair(SOIL, MIRROR, smooth);
+        t.set_pair(WALL, MIRROR, smooth);
+        t.set_pair(MIRROR, MIRROR, smooth);
         Ok(t)
     }
 }

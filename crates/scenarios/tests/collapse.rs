@@ -115,6 +115,25 @@ fn bad_configs_name_the_field() {
     let mut c = CollapseConfig::preset(Fidelity::Test);
     c.release = Release::Lift { speed: -1.0 };
     assert!(run_collapse(&m, &c, 1).unwrap_err().to_string().starts_with("release.speed"));
+    let mut c = CollapseConfig::preset(Fidelity::Test);
+    c.mirror_far_side = true;
+    assert!(run_collapse(&m, &c, 1).unwrap_err().to_string().starts_with("mirror_far_side"));
+}
+
+/// The symmetry plane carries no shear: soil against it has no friction,
+/// rolling resistance or cohesion, and its restitution is the soil-wall one.
+#[test]
+fn the_mirror_material_is_smooth_and_the_walls_are_not() {
+    let m = SoilModel {
+        soil_wall: dem_contact::PairCoefficients { surface_energy: 0.4, ..SoilModel::default().soil_wall },
+        ..SoilModel::default()
+    };
+    let t = m.table().unwrap();
+    let smooth = t.pair(SOIL, MIRROR);
+    assert_eq!((smooth.static_friction, smooth.rolling_friction, smooth.surface_energy), (0.0, 0.0, 0.0));
+    assert_eq!(smooth.restitution, m.soil_wall.restitution);
+    assert_eq!(t.pair(SOIL, WALL).static_friction, m.soil_wall.static_friction);
+    assert_eq!(t.pair(SOIL, WALL).surface_energy, 0.4);
 }
 
 #[test]
