@@ -32,7 +32,8 @@ pub struct VerificationReport {
     pub standing: usize,
     /// |mean − target| / target (%).
     pub deviation_from_target_percent: f64,
-    /// mean − the surface's prediction (degrees).
+    /// mean − the surface's prediction (degrees; the nearest run's angle when the
+    /// surface does not reach the target).
     pub deviation_from_prediction_deg: f64,
 }
 
@@ -41,8 +42,13 @@ pub struct VerificationReport {
 pub struct Optimum {
     /// Every varied parameter's calibrated value, by factor name (SI).
     pub settings: BTreeMap<String, f64>,
-    /// The surface's predicted angle there.
+    /// The surface's predicted angle there (the run's simulated angle when
+    /// `from_run`).
     pub predicted_deg: f64,
+    /// No setting of the surface reaches the target: this is the design run
+    /// nearest it.
+    #[serde(default)]
+    pub from_run: bool,
     /// The full calibrated model (what `verify-furrow --params` reads).
     pub model: SoilModel,
 }
@@ -86,10 +92,18 @@ fn findings(
     let tolerance = (2.0 * v.std_dev_deg).max(0.05 * t);
     let confirmed = (v.mean_deg - t).abs() <= tolerance;
     if !confirmed {
+        let claim = if optimum.from_run {
+            format!(
+                "no setting of the response surface reaches {t}° and the design run nearest it gave {:.2}°",
+                optimum.predicted_deg
+            )
+        } else {
+            format!("the surface predicts {:.2}° at the optimum", optimum.predicted_deg)
+        };
         out.push(format!(
-            "NOT CONFIRMED: the surface predicts {:.2}° at the optimum but the verification runs give {:.2}° ± {:.2}° \
-             ({:.1} % from the {t}° target); the optimum does not reproduce the measurement.",
-            optimum.predicted_deg, v.mean_deg, v.std_dev_deg, v.deviation_from_target_percent
+            "NOT CONFIRMED: {claim}, but the verification runs give {:.2}° ± {:.2}° ({:.1} % from the {t}° target); \
+             the optimum does not reproduce the measurement.",
+            v.mean_deg, v.std_dev_deg, v.deviation_from_target_percent
         ));
     }
     let measured: Vec<f64> =
@@ -162,7 +176,7 @@ pub fn calibrate_with(
         f.parameter.apply(&mut model, v);
         settings.insert(f.name.clone(), v);
     }
-    let optimum = Optimum { settings, predicted_deg: best.predicted_deg, model };
+    let optimum = Optimum { settings, predicted_deg: best.predicted_deg, from_run: best.from_run, model };
     let specs: Vec<_> = (0..cfg.verify.seeds)
         .map(|s| {
             run_spec(
@@ -243,7 +257,12 @@ mod tests {
         let cfg = CalibrationConfig::default();
         let runs = [run(24.0, false), run(33.5, false), run(0.0, true), run(0.0, true)];
         let refs: Vec<&RunRecord> = runs.iter().collect();
-        let opt = Optimum { settings: BTreeMap::new(), predicted_deg: 53.0, model: SoilModel::default() };
+        let opt = Optimum {
+            settings: BTreeMap::new(),
+            predicted_deg: 53.0,
+            from_run: false,
+            model: SoilModel::default(),
+        };
         let v = VerificationReport {
             runs: vec![run(24.3, false), run(20.0, false), run(28.0, false)],
             mean_deg: 24.1,

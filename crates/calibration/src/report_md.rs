@@ -64,13 +64,18 @@ pub fn markdown_text(r: &Report) -> String {
     let _ = writeln!(
         s,
         "Target angle of repose {t}°, collapse at `{}` fidelity. **Result:** verification angle {:.2}° ± {:.2}° \
-         over {} seeds ({} standing), {:.2} % from the target; the surface predicted {:.2}°.\n",
+         over {} seeds ({} standing), {:.2} % from the target; {} {:.2}°.\n",
         r.fidelity,
         v.mean_deg,
         v.std_dev_deg,
         v.runs.len(),
         v.standing,
         v.deviation_from_target_percent,
+        if r.optimum.from_run {
+            "no setting of the surface reaches the target, and the design run nearest it gave"
+        } else {
+            "the surface predicted"
+        },
         r.optimum.predicted_deg
     );
     for f in &r.findings {
@@ -202,7 +207,9 @@ pub fn markdown_text(r: &Report) -> String {
         let _ = writeln!(s, "\n- {n}");
     }
     let _ = writeln!(s, "\n![Predicted vs simulated](predicted_vs_simulated.svg)\n![Residuals](residuals.svg)\n\n## 4. Solve for {t}°\n");
-    let _ = writeln!(s, "| # | coded | predicted (°) | distance from centre |\n|---|---|---|---|");
+    let from_run = r.surface.solutions.first().is_some_and(|c| c.from_run);
+    let column = if from_run { "simulated (°), a design run" } else { "predicted (°)" };
+    let _ = writeln!(s, "| # | coded | {column} | distance from centre |\n|---|---|---|---|");
     for (i, c) in r.surface.solutions.iter().enumerate() {
         let coded: Vec<String> = c.coded.iter().map(|v| format!("{v:+.3}")).collect();
         let _ = writeln!(
@@ -214,7 +221,12 @@ pub fn markdown_text(r: &Report) -> String {
             c.distance_from_center
         );
     }
-    let _ = writeln!(s, "\nThe first (nearest the centre) is the optimum.\n\n## 5. Verification\n\n| seed | angle (°) |\n|---|---|");
+    let chosen = if from_run {
+        format!("No setting of the surface reaches {t}°: the design run nearest it is the optimum.")
+    } else {
+        "The first (nearest the centre) is the optimum.".to_string()
+    };
+    let _ = writeln!(s, "\n{chosen}\n\n## 5. Verification\n\n| seed | angle (°) |\n|---|---|");
     for run in &v.runs {
         let _ = writeln!(
             s,

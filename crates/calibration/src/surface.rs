@@ -81,10 +81,14 @@ pub struct OptimumCandidate {
     pub coded: Vec<f64>,
     /// Actual values by factor name.
     pub settings: BTreeMap<String, f64>,
-    /// Predicted angle.
+    /// Predicted angle (the run's simulated angle when `from_run`).
     pub predicted_deg: f64,
     /// Coded distance from the centre.
     pub distance_from_center: f64,
+    /// The surface does not reach the target inside the region, and this is
+    /// the design run nearest it, not a solution of the surface.
+    #[serde(default)]
+    pub from_run: bool,
 }
 
 /// The surface outcome.
@@ -334,6 +338,7 @@ fn solve(
                 coded: s.x,
                 predicted_deg: s.predicted,
                 distance_from_center: s.distance_from_center,
+                from_run: false,
             }
         })
         .collect())
@@ -349,6 +354,7 @@ fn nearest_run(cfg: &CalibrationConfig, runs: &[RunRecord]) -> Vec<OptimumCandid
             settings: r.settings.clone(),
             predicted_deg: r.angle_deg,
             distance_from_center: r.coded.iter().map(|c| c * c).sum::<f64>().sqrt(),
+            from_run: true,
         })
         .into_iter()
         .collect()

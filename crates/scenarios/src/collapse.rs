@@ -67,8 +67,9 @@ pub struct CollapseConfig {
     /// The side wall at y = `box_width` is a symmetry plane (frictionless,
     /// no rolling resistance, no cohesion: [`crate::soil::MIRROR`]), so the
     /// box is one half of a box twice as wide with its real side wall at
-    /// y = 0. Not with `periodic_width`. Default: false.
-    #[serde(default)]
+    /// y = 0. Not with `periodic_width`. Default: false (and then not
+    /// written, so the cache keys of configs without it are unchanged).
+    #[serde(default, skip_serializing_if = "is_false")]
     pub mirror_far_side: bool,
     /// Particle radius (m).
     pub particle_radius: f64,
@@ -104,6 +105,10 @@ pub struct CollapseConfig {
     pub slope_band: (f64, f64),
     /// Time step (s); `None`: 20 % of the Rayleigh step.
     pub time_step: Option<f64>,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn default_rest_angle_tolerance() -> f64 {
