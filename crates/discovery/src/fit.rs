@@ -107,6 +107,13 @@ pub struct IntervalCheck {
     pub below: f64,
     /// χ²(value + 2 se) − χ²(fit).
     pub above: f64,
+    /// The rise the Jacobian predicts at both ends with the other free
+    /// parameters held at the fit: 4 / (1 − R²), where R² is how much of
+    /// this parameter's sensitivity the others explain (4 for one free
+    /// parameter). A rise well below it means the χ² is flatter than its
+    /// linearisation on that side and the interval too narrow.
+    #[serde(default)]
+    pub expected: f64,
 }
 
 /// The result of a fit.
@@ -412,20 +419,30 @@ pub fn fit(
     for k in 0..names.len() {
         let rise = |i: usize| chi2_of(&whiten(&end_preds[2 * k + i], &pb.measured, &used, &sigma)) - chi2;
         let (below, above) = (rise(0), rise(1));
-        if below.min(above) < 0.0 {
+        let d = 2.0 * se_params[k] / widths[k];
+        let expected = d * d * j.column(k).norm_squared();
+        // An end clamped onto the fit (the parameter at a bound of its
+        // range) says nothing about the curvature.
+        let moved = |i: usize| (ends[2 * k + i][k] - u[k]).abs() > 1e-12;
+        let informative: Vec<f64> =
+            [(0, below), (1, above)].iter().filter(|(i, _)| moved(*i)).map(|(_, r)| *r).collect();
+        let least = informative.iter().copied().fold(f64::INFINITY, f64::min);
+        if least < 0.0 {
             ident.warnings.push(format!(
                 "χ² is lower at {} ∓ 2 se than at the fit ({below:+.2}, {above:+.2}): the fit stopped short of the \
                  minimum on a rugged χ² (simulation scatter); its interval is not reliable",
                 names[k]
             ));
-        } else if below.min(above) < 1.0 {
+        } else if least < 0.5 * expected {
             ident.warnings.push(format!(
-                "χ² rises only {below:.2} / {above:.2} at {} ∓ 2 se (4 if quadratic): the linearised interval \
-                 understates the uncertainty",
-                names[k]
+                "χ² rises only {below:.2} / {above:.2} at {} ∓ 2 se, where the Jacobian predicts {expected:.2}: the χ² \
+                 is flatter than its linearisation and the interval understates the uncertainty (on that side by a \
+                 factor of about {:.1})",
+                names[k],
+                (expected / least.max(1e-12)).sqrt()
             ));
         }
-        ident.interval_check.push(IntervalCheck { parameter: names[k].clone(), below, above });
+        ident.interval_check.push(IntervalCheck { parameter: names[k].clone(), below, above, expected });
     }
     let mut fitted = model.clone();
     let params = pb.params(&u);

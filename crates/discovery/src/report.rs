@@ -115,11 +115,12 @@ pub fn fit_markdown(f: &FitReport) -> String {
         }
     }
     if !id.interval_check.is_empty() {
-        s += "\nInterval check, χ² rise at value ∓ 2 se (4 if χ² is quadratic): ";
+        s += "\nInterval check, χ² rise at value ∓ 2 se, the other parameters held (the Jacobian's prediction in \
+              brackets; 4 for one parameter): ";
         let parts: Vec<String> = id
             .interval_check
             .iter()
-            .map(|c| format!("{} {:+.2} / {:+.2}", c.parameter, c.below, c.above))
+            .map(|c| format!("{} {:+.2} / {:+.2} ({:.2})", c.parameter, c.below, c.above, c.expected))
             .collect();
         s += &parts.join("; ");
         s += ".\n";

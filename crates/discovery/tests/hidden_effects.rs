@@ -72,6 +72,14 @@ fn each_hidden_effect_is_ranked_first_added_and_recovered() {
             p.ci95.1 - p.ci95.0 < 0.5 * (effect.range.1 - effect.range.0),
             "{name}: interval too wide to mean anything"
         );
+        // On the smooth surrogate the simulated ends of each interval rise
+        // as the Jacobian predicts (others held: 4 / (1 − R²) ≥ 4).
+        for c in &last.fit.identifiability.interval_check {
+            assert!(c.expected >= 4.0 - 1e-9, "{name}: {c:?}");
+            for rise in [c.below, c.above] {
+                assert!(rise > 0.5 * c.expected && rise < 2.0 * c.expected, "{name}: {c:?}");
+            }
+        }
     }
 }
 
