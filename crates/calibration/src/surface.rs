@@ -12,9 +12,10 @@
 //! censored fit cannot estimate the quadratic, the region is halved about
 //! the mean coded position of the runs that formed heaps (inside the old
 //! region; its centre when none did) and the design rerun (`max_shrinks`
-//! times). The solve finds
-//! the settings whose predicted angle is the target, nearest the centre
-//! first (`rsm::hit_target_with`).
+//! times); with no halving left the heaps get a plane. The solve finds the
+//! settings whose predicted angle is the target, nearest the centre first
+//! (`rsm::hit_target_with`), or, when the surface does not reach it, takes
+//! the design run nearest the target.
 
 use std::collections::BTreeMap;
 

@@ -88,15 +88,15 @@ pub struct CollapseConfig {
     /// The heap is also at rest when its measured shape stopped changing
     /// over `rest_window` (s): the mean absolute change of the surface
     /// heights over the occupied stations and the move of the front (the
-    /// farthest grain) are below `rest_tolerance` (m),
-    /// the angle moved less than `rest_angle_tolerance` (°) and the verdict
-    /// (heap or standing block) is unchanged. The kinetic-energy detector
-    /// alone waits for every grain: cohesive heaps keep a few grains
-    /// jittering (about 2 mm/s) long after their shape is fixed.
+    /// farthest grain) are below `rest_tolerance` (m), the angle moved less
+    /// than `rest_angle_tolerance` (°) and the verdict (heap or standing
+    /// block) is unchanged. The kinetic-energy detector alone waits for
+    /// every grain: cohesive heaps keep a few grains jittering (about
+    /// 2 mm/s) long after their shape is fixed. Presets: 0.1 s.
     pub rest_window: f64,
-    /// See `rest_window` (m). Default 0.25 mm (a tenth of a radius).
+    /// See `rest_window` (m). Presets: 0.25 mm (a tenth of a radius).
     pub rest_tolerance: f64,
-    /// See `rest_window` (°). Default 0.2°.
+    /// See `rest_window` (°). Presets, and when a file omits it: 0.2°.
     #[serde(default = "default_rest_angle_tolerance")]
     pub rest_angle_tolerance: f64,
     /// Station width of the surface profile (m).
