@@ -48,11 +48,16 @@ pub struct Common {
     /// the Jacobian noisy and the intervals too narrow).
     #[arg(long, default_value_t = 0.02)]
     fd_step: f64,
+    /// Also compute profile-likelihood intervals of the fitted parameters
+    /// (a few more simulation points per parameter; not for the
+    /// likelihood-ratio refits of candidates).
+    #[arg(long)]
+    profile: bool,
 }
 
 impl Common {
     fn fit_options(&self, seeds: &[u64]) -> FitOptions {
-        FitOptions { seeds: seeds.to_vec(), step: self.fd_step, ..Default::default() }
+        FitOptions { seeds: seeds.to_vec(), step: self.fd_step, profile: self.profile, ..Default::default() }
     }
 }
 

@@ -281,7 +281,7 @@ pub fn diagnose(
     let confirm: Vec<usize> =
         (0..tests.len()).filter(|&k| tests[k].significant).take(opts.confirm_top).collect();
     if confirm.len() > 1 {
-        let refit_opts = FitOptions { seeds: seeds.clone(), ..opts.refit.clone() };
+        let refit_opts = FitOptions { seeds: seeds.clone(), profile: false, ..opts.refit.clone() };
         for &k in &confirm {
             let start = if tests[k].estimate != 0.0 { tests[k].estimate } else { tests[k].effect.probe };
             let m = base.model.with_effect(&tests[k].effect, start)?;

@@ -45,6 +45,10 @@ pub struct FitOptions {
     pub chi2_tolerance: f64,
     /// Stop after this many rejected steps in a row. Default: 6.
     pub max_rejections: usize,
+    /// Also compute profile-likelihood intervals (see
+    /// [`FittedParameter::profile_ci95`]): a few simulation points per
+    /// parameter and side. Default: false.
+    pub profile: bool,
 }
 
 impl Default for FitOptions {
@@ -56,6 +60,7 @@ impl Default for FitOptions {
             tolerance: 1e-6,
             chi2_tolerance: 1e-3,
             max_rejections: 6,
+            profile: false,
         }
     }
 }
@@ -75,6 +80,12 @@ pub struct FittedParameter {
     pub range: (f64, f64),
     /// Whether it ended on a bound of its range.
     pub at_bound: bool,
+    /// 95 % profile-likelihood interval, when asked for: where χ², with the
+    /// other free parameters re-fitted, rises 3.84 above its minimum; the
+    /// range bound (or 6.5 se out) where it never does. Unlike `ci95` it follows a
+    /// χ² that is not quadratic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile_ci95: Option<(f64, f64)>,
 }
 
 /// What the data can and cannot pin.
@@ -290,6 +301,136 @@ pub(crate) fn identifiability(
     )
 }
 
+/// A (low, high) interval in parameter units.
+type Interval = (f64, f64);
+
+/// Multiples of the linearised se at which each side of a profile is
+/// sampled.
+const PROFILE_STEPS: [f64; 5] = [1.0, 2.0, 3.0, 4.5, 6.5];
+
+/// χ² rise that bounds a 95 % profile-likelihood interval (χ²₁ quantile).
+const PROFILE_RISE: f64 = 3.841_458_820_694_124;
+
+/// Profile-likelihood intervals of every free parameter, in parameter
+/// units, and the number of points simulated.
+///
+/// Along each parameter k, on each side, at [`PROFILE_STEPS`] times its
+/// linearised se (clamped to the range), the other parameters are first
+/// placed where the linearisation puts their optimum (their conditional
+/// mean given k, from the covariance) and then moved by one Gauss-Newton
+/// step with the fit's Jacobian; the lower of the two χ² is the profile
+/// there. The interval ends where the profile first rises
+/// [`PROFILE_RISE`] above the fit (linear interpolation between samples),
+/// or at the farthest sample (the range bound, or 6.5 se out) when it
+/// never does. Two batches of simulations
+/// for all parameters and sides together.
+#[allow(clippy::too_many_arguments)]
+fn profile_intervals(
+    pb: &Problem<'_>,
+    u: &[f64],
+    j: &DMatrix<f64>,
+    chi2: f64,
+    used: &[usize],
+    sigma: &[f64],
+    se: &[f64],
+    widths: &[f64],
+) -> Result<(Vec<Option<Interval>>, usize), DiscoveryError> {
+    let p = u.len();
+    let jtj = j.transpose() * j;
+    let cov = jtj.clone().pseudo_inverse(1e-12).unwrap_or_else(|_| DMatrix::zeros(p, p));
+    // (parameter, side, step) → the point on the linearised profile path.
+    let mut keys = Vec::new();
+    let mut first = Vec::new();
+    for k in 0..p {
+        if !(se[k].is_finite() && se[k] > 0.0 && cov[(k, k)] > 0.0) {
+            continue;
+        }
+        for side in [-1.0, 1.0] {
+            for c in PROFILE_STEPS {
+                let mut v = u.to_vec();
+                v[k] = (u[k] + side * c * se[k] / widths[k]).clamp(0.0, 1.0);
+                let dk = v[k] - u[k];
+                for o in (0..p).filter(|&o| o != k) {
+                    v[o] = (u[o] + cov[(o, k)] / cov[(k, k)] * dk).clamp(0.0, 1.0);
+                }
+                keys.push((k, side, c));
+                first.push(v);
+            }
+        }
+    }
+    if first.is_empty() {
+        return Ok((vec![None; p], 0));
+    }
+    let preds = pb.eval(&first, "fit: profile")?;
+    let z1: Vec<DVector<f64>> = preds.iter().map(|q| whiten(q, &pb.measured, used, sigma)).collect();
+    // One Gauss-Newton step in the other parameters, with the fit's Jacobian.
+    let mut second = Vec::new();
+    for ((k, _, _), (v, z)) in keys.iter().zip(first.iter().zip(&z1)) {
+        let others: Vec<usize> = (0..p).filter(|o| o != k).collect();
+        let mut w = v.clone();
+        if !others.is_empty() && z.iter().all(|x| x.is_finite()) {
+            let jo = j.select_columns(&others);
+            let a = jo.transpose() * &jo;
+            if let Some(d) = a.lu().solve(&(-(jo.transpose() * z))) {
+                for (i, &o) in others.iter().enumerate() {
+                    w[o] = (w[o] + d[i]).clamp(0.0, 1.0);
+                }
+            }
+        }
+        second.push(w);
+    }
+    let need: Vec<usize> = (0..second.len()).filter(|&i| second[i] != first[i]).collect();
+    let batch: Vec<Vec<f64>> = need.iter().map(|&i| second[i].clone()).collect();
+    let preds2 = if batch.is_empty() { Vec::new() } else { pb.eval(&batch, "fit: profile refit")? };
+    let mut rise: Vec<f64> = z1.iter().map(|z| chi2_of(z) - chi2).collect();
+    for (&i, q) in need.iter().zip(&preds2) {
+        let r = chi2_of(&whiten(q, &pb.measured, used, sigma)) - chi2;
+        if r.is_finite() && (rise[i].is_nan() || r < rise[i]) {
+            rise[i] = r;
+        }
+    }
+    let mut out = vec![None; p];
+    for k in 0..p {
+        let mut ends = [0.0; 2];
+        let mut found = false;
+        for (e, side) in [-1.0, 1.0].iter().enumerate() {
+            let samples: Vec<(f64, f64)> = keys
+                .iter()
+                .zip(&first)
+                .zip(&rise)
+                .filter(|(((kk, sd, _), _), _)| *kk == k && sd == side)
+                .map(|((_, v), r)| (v[k], *r))
+                .collect();
+            if samples.is_empty() {
+                continue;
+            }
+            found = true;
+            // Walk outwards from the fit (u[k], rise 0).
+            let mut prev = (u[k], 0.0);
+            // Never crossed: the farthest sample (the range bound, or
+            // 6.5 se out), where the profile is still below the rise.
+            let mut end = samples.last().map_or(u[k], |s| s.0);
+            for &(x, r) in &samples {
+                if r >= PROFILE_RISE {
+                    let t = if r > prev.1 {
+                        (PROFILE_RISE - prev.1.max(0.0)) / (r - prev.1.max(0.0))
+                    } else {
+                        1.0
+                    };
+                    end = prev.0 + t.clamp(0.0, 1.0) * (x - prev.0);
+                    break;
+                }
+                prev = (x, r);
+            }
+            ends[e] = pb.ranges[k].0 + end * widths[k];
+        }
+        if found {
+            out[k] = Some((ends[0], ends[1]));
+        }
+    }
+    Ok((out, first.len() + batch.len()))
+}
+
 /// Fits the free parameters of `model` to every observable of `set`.
 pub fn fit(
     sim: &dyn Simulator,
@@ -444,6 +585,13 @@ pub fn fit(
         }
         ident.interval_check.push(IntervalCheck { parameter: names[k].clone(), below, above, expected });
     }
+    let profiles = if opts.profile {
+        let (p, n) = profile_intervals(&pb, &u, &j, chi2, &used, &sigma, &se_params, &widths)?;
+        points_evaluated += n;
+        p
+    } else {
+        vec![None; names.len()]
+    };
     let mut fitted = model.clone();
     let params = pb.params(&u);
     let mut free = Vec::new();
@@ -457,6 +605,7 @@ pub fn fit(
             ci95: (v - 1.96 * se_params[k], v + 1.96 * se_params[k]),
             range: ranges[k],
             at_bound: u[k] <= 0.0 || u[k] >= 1.0,
+            profile_ci95: profiles[k],
         });
     }
     let mut comparison = Comparison::new(set, &best_pred, names.len(), sim.name(), &opts.seeds);

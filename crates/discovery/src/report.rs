@@ -74,15 +74,29 @@ pub fn comparison_markdown(c: &Comparison) -> String {
 
 /// The fit as markdown: parameters with intervals, identifiability.
 pub fn fit_markdown(f: &FitReport) -> String {
-    let mut s = String::from("| parameter | fitted | se | 95 % interval | range |\n|---|---|---|---|---|\n");
+    let profiled = f.free.iter().any(|p| p.profile_ci95.is_some());
+    let mut s = if profiled {
+        String::from(
+            "| parameter | fitted | se | 95 % interval (linearised) | 95 % profile interval | range |\n\
+             |---|---|---|---|---|---|\n",
+        )
+    } else {
+        String::from("| parameter | fitted | se | 95 % interval | range |\n|---|---|---|---|---|\n")
+    };
     for p in &f.free {
+        let profile = match (profiled, p.profile_ci95) {
+            (false, _) => String::new(),
+            (true, Some((a, b))) => format!(" [{}, {}] |", num(a), num(b)),
+            (true, None) => " — |".into(),
+        };
         s += &format!(
-            "| {} | {} | {} | [{}, {}] | [{}, {}]{} |\n",
+            "| {} | {} | {} | [{}, {}] |{} [{}, {}]{} |\n",
             p.parameter,
             num(p.value),
             num(p.se),
             num(p.ci95.0),
             num(p.ci95.1),
+            profile,
             num(p.range.0),
             num(p.range.1),
             if p.at_bound { " (at a bound)" } else { "" }

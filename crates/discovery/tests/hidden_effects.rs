@@ -39,7 +39,9 @@ fn each_hidden_effect_is_ranked_first_added_and_recovered() {
         let effect = reg.effect(name).unwrap();
         let truth = base.with_effect(&effect, value).unwrap();
         let data = synth(&sim, &truth, &plan, 11, &Noise::default(), &reg).unwrap();
-        let r = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
+        let mut opts = DiscoverOptions::default();
+        opts.fit.profile = true;
+        let r = discover(&sim, &data, &base, &reg, &opts).unwrap();
         let first = &r.steps[0];
         // The base model, fitted, misfits far beyond noise.
         assert!(
@@ -71,6 +73,17 @@ fn each_hidden_effect_is_ranked_first_added_and_recovered() {
         assert!(
             p.ci95.1 - p.ci95.0 < 0.5 * (effect.range.1 - effect.range.0),
             "{name}: interval too wide to mean anything"
+        );
+        // On the smooth surrogate χ² is close to quadratic: the profile
+        // interval holds the truth too and matches the linearised one
+        // (each end within a third of the half-width).
+        let (lo, hi) = p.profile_ci95.expect("profile asked for");
+        assert!(lo <= value && value <= hi, "{name}: profile [{lo}, {hi}], truth {value}");
+        let half = 0.5 * (p.ci95.1 - p.ci95.0);
+        assert!(
+            (lo - p.ci95.0).abs() < half / 3.0 && (hi - p.ci95.1).abs() < half / 3.0,
+            "{name}: profile [{lo}, {hi}] against {:?}",
+            p.ci95
         );
         // On the smooth surrogate the simulated ends of each interval rise
         // as the Jacobian predicts (others held: 4 / (1 − R²) ≥ 4).
