@@ -49,8 +49,9 @@ pub struct Common {
     #[arg(long, default_value_t = 0.02)]
     fd_step: f64,
     /// Also compute profile-likelihood intervals of the fitted parameters
-    /// (a few more simulation points per parameter; not for the
-    /// likelihood-ratio refits of candidates).
+    /// (10-20 more simulation points per parameter; fit, diagnose and
+    /// discover; not for the likelihood-ratio refits of candidates;
+    /// compare fits nothing and ignores it).
     #[arg(long)]
     profile: bool,
 }
