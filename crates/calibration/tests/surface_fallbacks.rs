@@ -60,10 +60,30 @@ fn a_saturated_region_is_halved_towards_the_heaps() {
     let m = 0.4 + 0.2 / 3.0;
     assert!((mu.low - (m - 0.1)).abs() < 1e-12 && (mu.high - (m + 0.1)).abs() < 1e-12, "{mu:?}");
     assert!((gm.low - 1.25e6).abs() < 1e-6 && (gm.high - 1.75e6).abs() < 1e-6, "{gm:?}");
-    // The new region moved away from the blocks: in truth only its edge
-    // at γ = 0.5 with μ_s ≤ 0.47 stands (91-94°; the 88° run beside it
-    // stands with 1° noise 2 % of the time), against 9 of 15 before.
-    assert!(r.censored <= 4, "{} stood", r.censored);
+    // The new region moved away from the blocks: fewer stand than the 9 of
+    // 15 before, and each run three noise sds or more from the threshold
+    // is what the truth says (only the edge at γ = 0.5, μ_s ≤ 0.47 stands,
+    // 91-94°; the 88° run beside it is within the noise).
+    assert!(r.censored < 9, "{} stood", r.censored);
+    for run in &r.runs {
+        let l = latent(run);
+        assert!(
+            if l >= 93.0 {
+                run.stands
+            } else if l <= 87.0 {
+                !run.stands
+            } else {
+                true
+            },
+            "{run:?}: truth {l}"
+        );
+    }
+    assert!(r.runs.iter().any(|x| latent(x) >= 93.0), "the new region still reaches the blocks");
+}
+
+/// The truth's angle* (without noise) at a run's settings.
+fn latent(run: &calibration::RunRecord) -> f64 {
+    70.0 + 70.0 * run.settings["D surface energy"] - 30.0 * run.settings["F static friction"]
 }
 
 #[test]
