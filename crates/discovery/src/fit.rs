@@ -227,12 +227,13 @@ fn stepped_points(u: &[f64], h: f64) -> (Vec<Vec<f64>>, Vec<f64>) {
 }
 
 /// Identifiability of a whitened Jacobian (columns per unit of the scaled
-/// parameters; `widths` converts to parameter units).
+/// parameters; `widths` converts to parameter units), the standard errors
+/// in parameter units and the covariance of the scaled parameters.
 pub(crate) fn identifiability(
     j: &DMatrix<f64>,
     names: &[String],
     widths: &[f64],
-) -> (Identifiability, Vec<f64>) {
+) -> (Identifiability, Vec<f64>, DMatrix<f64>) {
     let p = j.ncols();
     let svd = j.clone().svd(true, true);
     let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
@@ -298,6 +299,7 @@ pub(crate) fn identifiability(
             interval_check: Vec::new(),
         },
         se,
+        cov,
     )
 }
 
@@ -324,31 +326,29 @@ const PROFILE_RISE: f64 = 3.841_458_820_694_124;
 /// or at the farthest sample (the range bound, or 6.5 se out) when it
 /// never does. Two batches of simulations
 /// for all parameters and sides together.
-#[allow(clippy::too_many_arguments)]
 fn profile_intervals(
     pb: &Problem<'_>,
     u: &[f64],
     j: &DMatrix<f64>,
+    cov: &DMatrix<f64>,
     chi2: f64,
     used: &[usize],
     sigma: &[f64],
-    se: &[f64],
-    widths: &[f64],
 ) -> Result<(Vec<Option<Interval>>, usize), DiscoveryError> {
     let p = u.len();
-    let jtj = j.transpose() * j;
-    let cov = jtj.clone().pseudo_inverse(1e-12).unwrap_or_else(|_| DMatrix::zeros(p, p));
+    let widths: Vec<f64> = pb.ranges.iter().map(|r| r.1 - r.0).collect();
     // (parameter, side, step) → the point on the linearised profile path.
     let mut keys = Vec::new();
     let mut first = Vec::new();
     for k in 0..p {
-        if !(se[k].is_finite() && se[k] > 0.0 && cov[(k, k)] > 0.0) {
+        let se_k = cov[(k, k)].max(0.0).sqrt();
+        if !(se_k.is_finite() && se_k > 0.0) {
             continue;
         }
         for side in [-1.0, 1.0] {
             for c in PROFILE_STEPS {
                 let mut v = u.to_vec();
-                v[k] = (u[k] + side * c * se[k] / widths[k]).clamp(0.0, 1.0);
+                v[k] = (u[k] + side * c * se_k).clamp(0.0, 1.0);
                 let dk = v[k] - u[k];
                 for o in (0..p).filter(|&o| o != k) {
                     v[o] = (u[o] + cov[(o, k)] / cov[(k, k)] * dk).clamp(0.0, 1.0);
@@ -541,7 +541,7 @@ pub fn fit(
             }
         }
     }
-    let (mut ident, se_params) = identifiability(&j, &names, &widths);
+    let (mut ident, se_params, cov) = identifiability(&j, &names, &widths);
     // Check each linearised interval where it matters: simulate its ends.
     // On a chaotic simulator the forward-difference Jacobian can be
     // dominated by scatter and the χ² surface rugged; then the ends do not
@@ -586,7 +586,7 @@ pub fn fit(
         ident.interval_check.push(IntervalCheck { parameter: names[k].clone(), below, above, expected });
     }
     let profiles = if opts.profile {
-        let (p, n) = profile_intervals(&pb, &u, &j, chi2, &used, &sigma, &se_params, &widths)?;
+        let (p, n) = profile_intervals(&pb, &u, &j, &cov, chi2, &used, &sigma)?;
         points_evaluated += n;
         p
     } else {
