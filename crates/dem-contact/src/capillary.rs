@@ -23,6 +23,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::constants::PairConstants;
+use crate::context::HistoryNeeds;
 use crate::context::{ContactContext, FLAG_BRIDGE};
 use crate::error::{non_negative, ContactError};
 use crate::law::ContactLaw;
@@ -97,6 +98,10 @@ impl CapillaryBridge {
 }
 
 impl ContactLaw for CapillaryBridge {
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds::NONE
+    }
+
     fn max_gap(&self, _pair: &PairConstants, r_eff: f64) -> f64 {
         if !self.is_on() {
             return 0.0;

@@ -51,6 +51,31 @@ pub struct ContactHistory {
     pub flags: u32,
 }
 
+/// Which optional parts of a [`ContactHistory`] a law uses
+/// ([`crate::ContactLaw::history_needs`]). The tangential spring, the
+/// contact radius and the flags are always kept; these two are kept only
+/// when some law in the stack says so, which keeps the engine's per-pair
+/// state small (the rolling spring alone is 24 bytes a pair).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct HistoryNeeds {
+    /// [`ContactHistory::rolling`] (an elastic rolling spring).
+    pub rolling: bool,
+    /// [`ContactHistory::max_overlap`] (plastic unloading).
+    pub max_overlap: bool,
+}
+
+impl HistoryNeeds {
+    /// Neither optional part.
+    pub const NONE: Self = Self { rolling: false, max_overlap: false };
+    /// Both optional parts.
+    pub const ALL: Self = Self { rolling: true, max_overlap: true };
+
+    /// What either needs.
+    pub fn union(self, other: Self) -> Self {
+        Self { rolling: self.rolling || other.rolling, max_overlap: self.max_overlap || other.max_overlap }
+    }
+}
+
 /// The geometry and masses of a pair at this step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactGeometry {

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::context::ContactContext;
+use crate::context::HistoryNeeds;
 use crate::law::ContactLaw;
 
 /// The normal part of EDEM's Hertz-Mindlin (no slip) model.
@@ -31,6 +32,10 @@ impl HertzNormal {
 }
 
 impl ContactLaw for HertzNormal {
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds::NONE
+    }
+
     #[inline]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         let delta = ctx.geometry.overlap;

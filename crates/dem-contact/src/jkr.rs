@@ -46,6 +46,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::constants::PairConstants;
+use crate::context::HistoryNeeds;
 use crate::context::{ContactContext, FLAG_JKR_BONDED};
 use crate::hertz::HertzNormal;
 use crate::law::ContactLaw;
@@ -142,6 +143,10 @@ pub fn contact_radius(pair: &PairConstants, r_eff: f64, delta: f64) -> f64 {
 }
 
 impl ContactLaw for Jkr {
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds::NONE
+    }
+
     fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
         if pair.jkr_c == 0.0 {
             0.0

@@ -6,7 +6,7 @@
 //! monomorphised, so a stack costs no dynamic dispatch per contact.
 
 use crate::constants::PairConstants;
-use crate::context::ContactContext;
+use crate::context::{ContactContext, HistoryNeeds};
 
 /// One physical effect at a contact.
 pub trait ContactLaw: Send + Sync {
@@ -19,11 +19,24 @@ pub trait ContactLaw: Send + Sync {
         0.0
     }
 
+    /// Which optional parts of [`crate::ContactHistory`] this law reads or
+    /// writes (the tangential spring, contact radius and flags are always
+    /// kept). The engine stores only what the stack needs between steps, so
+    /// a law that says less than it uses loses state. Default:
+    /// [`HistoryNeeds::ALL`], safe for a law that does not say.
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds::ALL
+    }
+
     /// Adds this law's forces to `ctx.forces`, updating `ctx.history`.
     fn evaluate(&self, ctx: &mut ContactContext<'_>);
 }
 
 impl ContactLaw for () {
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds::NONE
+    }
+
     #[inline]
     fn evaluate(&self, _ctx: &mut ContactContext<'_>) {}
 }
@@ -37,6 +50,14 @@ macro_rules! tuple_law {
                 let mut g = 0.0f64;
                 $( g = g.max($name.max_gap(pair, r_eff)); )+
                 g
+            }
+
+            fn history_needs(&self) -> HistoryNeeds {
+                #[allow(non_snake_case)]
+                let ($($name,)+) = self;
+                let mut n = HistoryNeeds::NONE;
+                $( n = n.union($name.history_needs()); )+
+                n
             }
 
             #[inline]
@@ -62,6 +83,9 @@ impl<L: ContactLaw + ?Sized> ContactLaw for &L {
     fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
         (**self).max_gap(pair, r_eff)
     }
+    fn history_needs(&self) -> HistoryNeeds {
+        (**self).history_needs()
+    }
     #[inline]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         (**self).evaluate(ctx)
@@ -74,6 +98,9 @@ impl<L: ContactLaw + ?Sized> ContactLaw for &L {
 impl<L: ContactLaw> ContactLaw for [L] {
     fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
         self.iter().map(|l| l.max_gap(pair, r_eff)).fold(0.0, f64::max)
+    }
+    fn history_needs(&self) -> HistoryNeeds {
+        self.iter().fold(HistoryNeeds::NONE, |n, l| n.union(l.history_needs()))
     }
     #[inline]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {

@@ -49,8 +49,8 @@ mod timestep;
 pub use capillary::CapillaryBridge;
 pub use constants::{damping_factor, PairConstants};
 pub use context::{
-    ContactContext, ContactForces, ContactGeometry, ContactHistory, ContactKinematics, Vec3, FLAG_BRIDGE,
-    FLAG_JKR_BONDED, FLAG_USER_FIRST,
+    ContactContext, ContactForces, ContactGeometry, ContactHistory, ContactKinematics, HistoryNeeds, Vec3,
+    FLAG_BRIDGE, FLAG_JKR_BONDED, FLAG_USER_FIRST,
 };
 pub use error::ContactError;
 pub use hertz::HertzNormal;

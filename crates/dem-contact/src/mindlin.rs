@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::context::ContactContext;
+use crate::context::HistoryNeeds;
 use crate::law::ContactLaw;
 
 /// Tangential force of EDEM's Hertz-Mindlin (no slip) model.
@@ -25,6 +26,10 @@ use crate::law::ContactLaw;
 pub struct MindlinTangential;
 
 impl ContactLaw for MindlinTangential {
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds::NONE
+    }
+
     #[inline]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         let a = ctx.forces.contact_radius;

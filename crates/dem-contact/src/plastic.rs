@@ -22,6 +22,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::context::ContactContext;
+use crate::context::HistoryNeeds;
 use crate::error::ContactError;
 use crate::law::ContactLaw;
 
@@ -51,6 +52,10 @@ impl PlasticUnloading {
 }
 
 impl ContactLaw for PlasticUnloading {
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds { max_overlap: self.ratio > 0.0, ..HistoryNeeds::NONE }
+    }
+
     #[inline]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         let delta = ctx.geometry.overlap;

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::capillary::CapillaryBridge;
 use crate::constants::PairConstants;
 use crate::context::ContactContext;
+use crate::context::HistoryNeeds;
 use crate::hertz::HertzNormal;
 use crate::jkr::Jkr;
 use crate::law::ContactLaw;
@@ -43,6 +44,10 @@ impl HertzMindlinJkr {
 }
 
 impl ContactLaw for HertzMindlinJkr {
+    fn history_needs(&self) -> HistoryNeeds {
+        self.rolling.history_needs().union(self.plastic.history_needs())
+    }
+
     fn max_gap(&self, pair: &PairConstants, r_eff: f64) -> f64 {
         self.jkr.max_gap(pair, r_eff).max(self.capillary.max_gap(pair, r_eff))
     }

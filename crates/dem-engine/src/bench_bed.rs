@@ -131,19 +131,26 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
 
 /// FNV-1a over position and velocity bits, particles in id order.
 pub fn state_hash<L: dem_contact::ContactLaw>(sim: &Simulation<L>) -> u64 {
+    // Each particle's bits are hashed with its id (FNV-1a) and the hashes
+    // summed, so the figure does not depend on index order and needs no
+    // sorted copy of the particles.
     let p = sim.particles();
-    let mut order: Vec<usize> = (0..p.len()).collect();
-    order.sort_by_key(|&i| p.id[i]);
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for i in order {
+    let mut total: u64 = 0;
+    for i in 0..p.len() {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |bytes: [u8; 8]| {
+            for b in bytes {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x0100_0000_01b3);
+            }
+        };
+        eat(p.id[i].to_le_bytes());
         for v in [p.position[i], p.velocity[i]] {
             for c in v.iter() {
-                for b in c.to_bits().to_le_bytes() {
-                    h ^= b as u64;
-                    h = h.wrapping_mul(0x0100_0000_01b3);
-                }
+                eat(c.to_bits().to_le_bytes());
             }
         }
+        total = total.wrapping_add(h);
     }
-    h
+    total
 }

@@ -56,8 +56,13 @@ pub struct SimConfig {
     /// Verlet skin (m). Default: `None`, meaning 0.2 × the largest
     /// particle diameter.
     pub skin: Option<f64>,
-    /// Re-sort particles by grid cell every this many neighbour-list
-    /// rebuilds (0: never). Default: 10.
+    /// Also re-sort particles by grid cell every this many neighbour-list
+    /// rebuilds (0: only when needed). The engine re-sorts anyway when
+    /// locality has decayed: when the pairs too far apart in index for the
+    /// parallel loop are more than twice as many as after the last sort,
+    /// plus 0.1 % of all pairs. A re-sort rebuild holds the old and the new
+    /// neighbour list at once; an ordinary one rebuilds block by block.
+    /// Default: 0.
     pub sort_every: u32,
     /// Smallest block of the parallel pair loop (particles). It fixes the
     /// order of floating-point sums, so it never depends on the thread
@@ -80,7 +85,7 @@ impl Default for SimConfig {
             stability_limit_fraction: 0.4,
             allow_unstable_time_step: false,
             skin: None,
-            sort_every: 10,
+            sort_every: 0,
             min_block: 1024,
             max_initial_overlap: 0.05,
             removal_regions: Vec::new(),

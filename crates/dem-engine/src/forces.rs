@@ -19,7 +19,7 @@ use rayon::prelude::*;
 
 use crate::domain::Domain;
 use crate::materials::PairMatrix;
-use crate::neighbor::NeighborList;
+use crate::neighbor::{BlockRows, HistorySlot, NeighborList};
 use crate::wall_contacts::{MeshCandidates, WallContacts, WallEntry, WALL_CHUNK};
 use crate::walls::mesh::{select_features, MeshHit};
 use crate::walls::{closest_point_on_triangle, Feature, Wall, WallLoad, WallShape};
@@ -45,12 +45,12 @@ struct PairOut {
 }
 
 #[inline(always)]
-fn pair_kernel<L: ContactLaw>(
+fn pair_kernel<L: ContactLaw, H: HistorySlot>(
     law: &L,
     s: &Shared<'_>,
     i: usize,
     j: usize,
-    h: &mut ContactHistory,
+    slot: &mut H,
 ) -> Option<PairOut> {
     let d = s.domain.delta(&s.pos[i], &s.pos[j]);
     let (ri, rj) = (s.radius[i], s.radius[j]);
@@ -60,13 +60,8 @@ fn pair_kernel<L: ContactLaw>(
     if dist2 >= cut * cut || dist2 == 0.0 {
         // Most neighbours are not in contact: write only when there is
         // history to forget (saves dirtying a cache line per pair).
-        if h.flags != 0
-            || h.contact_radius != 0.0
-            || h.max_overlap != 0.0
-            || h.tangential != Vec3::zeros()
-            || h.rolling != Vec3::zeros()
-        {
-            *h = ContactHistory::default();
+        if !slot.is_clear() {
+            slot.clear();
         }
         return None;
     }
@@ -77,11 +72,13 @@ fn pair_kernel<L: ContactLaw>(
     let v_rel = s.vel[i] - s.vel[j] - (s.omega[i] * ai + s.omega[j] * aj).cross(&n);
     let g = ContactGeometry::new(delta, n, ri, rj, s.mass[i], s.mass[j]);
     let k = ContactKinematics { v_rel, omega_rel: s.omega[i] - s.omega[j] };
-    let out = evaluate(law, s.matrix.get(mi, mj), g, k, s.dt, h);
+    let mut h = slot.load();
+    let out = evaluate(law, s.matrix.get(mi, mj), g, k, s.dt, &mut h);
     if !out.interacting {
-        *h = ContactHistory::default();
+        slot.clear();
         return None;
     }
+    slot.store(&h);
     let f = out.force(&n);
     let c = n.cross(&f);
     Some(PairOut { f, ti: out.torque_i - c * ai, tj: out.torque_j - c * aj })
@@ -100,53 +97,41 @@ pub(crate) fn pair_forces<L: ContactLaw>(
         return;
     }
     let b = nl.block;
-    let n_blocks = n.div_ceil(b);
-    // Split the histories by block rows.
-    let mut blocks: Vec<&mut [ContactHistory]> = Vec::with_capacity(n_blocks);
-    let mut rest: &mut [ContactHistory] = &mut nl.hist;
-    let mut consumed = 0usize;
-    for k in 0..n_blocks {
-        let end = nl.start[((k + 1) * b).min(n)] as usize;
-        let (head, tail) = rest.split_at_mut(end - consumed);
-        blocks.push(head);
-        rest = tail;
-        consumed = end;
-    }
-    let start = &nl.start;
-    let partner = &nl.partner;
-    let run_block = |k: usize, hist: &mut [ContactHistory], f: &mut [Vec3], t: &mut [Vec3]| {
+    debug_assert_eq!(nl.blocks.len(), n.div_ceil(b));
+    let run_block = |k: usize, blk: &mut BlockRows, f: &mut [Vec3], t: &mut [Vec3]| {
         let base = k * b;
-        let row0 = start[base] as usize;
-        for i in base..((k + 1) * b).min(n) {
-            for e in start[i] as usize..start[i + 1] as usize {
-                let j = partner[e] as usize;
-                if let Some(o) = pair_kernel(law, s, i, j, &mut hist[e - row0]) {
-                    f[i - base] += o.f;
+        let rows = blk.start.len() - 1;
+        for r in 0..rows {
+            let i = base + r;
+            for e in blk.start[r] as usize..blk.start[r + 1] as usize {
+                let j = blk.partner(i, e);
+                if let Some(o) = pair_kernel(law, s, i, j, &mut blk.slot(e)) {
+                    f[r] += o.f;
                     f[j - base] -= o.f;
-                    t[i - base] += o.ti;
+                    t[r] += o.ti;
                     t[j - base] += o.tj;
                 }
             }
         }
     };
-    let mut even: Vec<(usize, &mut [ContactHistory])> = Vec::new();
-    let mut odd: Vec<(usize, &mut [ContactHistory])> = Vec::new();
-    for (k, h) in blocks.into_iter().enumerate() {
-        if k % 2 == 0 {
-            even.push((k, h));
-        } else {
-            odd.push((k, h));
-        }
-    }
-    even.into_par_iter()
+    // Even blocks, then odd ones: block k writes into blocks k and k + 1.
+    nl.blocks
+        .par_chunks_mut(2)
         .zip(force.par_chunks_mut(2 * b))
         .zip(torque.par_chunks_mut(2 * b))
-        .for_each(|(((k, h), f), t)| run_block(k, h, f, t));
+        .enumerate()
+        .for_each(|(m, ((blk, f), t))| run_block(2 * m, &mut blk[0], f, t));
     if n > b {
-        odd.into_par_iter()
+        nl.blocks
+            .par_chunks_mut(2)
             .zip(force[b..].par_chunks_mut(2 * b))
             .zip(torque[b..].par_chunks_mut(2 * b))
-            .for_each(|(((k, h), f), t)| run_block(k, h, f, t));
+            .enumerate()
+            .for_each(|(m, ((blk, f), t))| {
+                if let Some(odd) = blk.get_mut(1) {
+                    run_block(2 * m + 1, odd, f, t)
+                }
+            });
     }
     for fp in nl.far.iter_mut() {
         let (i, j) = (fp.i as usize, fp.j as usize);

@@ -23,8 +23,6 @@ pub struct Grid {
     pub cell_start: Vec<u32>,
     /// Particle indices sorted by cell.
     pub sorted: Vec<u32>,
-    /// Cell of each particle.
-    pub cell_of: Vec<u32>,
     origin: [f64; 3],
     periodic: [bool; 3],
 }
@@ -57,7 +55,6 @@ impl Grid {
             order,
             cell_start: vec![],
             sorted: vec![],
-            cell_of: vec![],
             origin: domain.min,
             periodic: domain.periodic,
         })
@@ -95,10 +92,9 @@ impl Grid {
     pub fn bin(&mut self, positions: &[Vec3]) {
         let n_cells = self.len();
         let cells: Vec<u32> = positions.iter().map(|x| self.linear(self.coords(x)) as u32).collect();
-        self.cell_of = cells;
         self.cell_start.clear();
         self.cell_start.resize(n_cells + 1, 0);
-        for &c in &self.cell_of {
+        for &c in &cells {
             self.cell_start[c as usize + 1] += 1;
         }
         for c in 0..n_cells {
@@ -107,7 +103,7 @@ impl Grid {
         let mut fill: Vec<u32> = self.cell_start[..n_cells].to_vec();
         self.sorted.clear();
         self.sorted.resize(positions.len(), 0);
-        for (i, &c) in self.cell_of.iter().enumerate() {
+        for (i, &c) in cells.iter().enumerate() {
             self.sorted[fill[c as usize] as usize] = i as u32;
             fill[c as usize] += 1;
         }

@@ -24,19 +24,3 @@ pub fn serialize<S: Serializer>(h: &ContactHistory, s: S) -> Result<S::Ok, S::Er
 pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ContactHistory, D::Error> {
     H::deserialize(d).map(from)
 }
-
-/// A vector of histories.
-pub mod vec {
-    use super::*;
-
-    /// Serialises a vector of histories.
-    pub fn serialize<S: Serializer>(v: &[ContactHistory], s: S) -> Result<S::Ok, S::Error> {
-        let t: Vec<H> = v.iter().map(to).collect();
-        t.serialize(s)
-    }
-
-    /// Deserialises a vector of histories.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<ContactHistory>, D::Error> {
-        Vec::<H>::deserialize(d).map(|v| v.into_iter().map(from).collect())
-    }
-}

@@ -1,19 +1,42 @@
-//! Verlet neighbour list with a skin, holding each pair's contact history.
+//! Verlet neighbour list with a skin, holding each pair's contact state.
 //!
-//! The list is a half list in compressed rows: row i holds partners j > i
-//! (current indices) within `r_i + r_j + gap + skin`. It is rebuilt only
-//! when some particle (or wall) has moved more than half the skin since the
-//! last build. On rebuild every pair's history moves to the new list,
-//! matched by the particles' previous indices (negated when a re-sort swapped
-//! the pair's order, since history vectors act on i).
+//! # Layout
 //!
-//! Pairs whose index span `j − i` is at most the block size are "near" and
-//! are evaluated by the block-parallel loop; the rare others (periodic
-//! wrap-around, stray particles) are "far" and are evaluated serially.
+//! Particles are split into blocks of `block` consecutive indices, the
+//! blocks of the deterministic parallel pair loop (`forces.rs`). Each block
+//! owns its rows: row i holds the partners j > i (current indices) with
+//! `j − i ≤ block` within `r_i + r_j + gap + skin`, sorted, each with a
+//! compact [`PairState`] (24 bytes) and, only when the contact law says it
+//! needs them ([`dem_contact::ContactLaw::history_needs`]), a rolling spring
+//! and a largest overlap. Pairs of wider span (periodic wrap-around, stray
+//! particles) are "far": one list with full histories, evaluated serially.
+//!
+//! # Rebuilds
+//!
+//! The list is rebuilt when some particle (or wall) has moved more than half
+//! the skin since the last build. Two kinds:
+//!
+//! * **in place** — no particle was re-sorted or removed since the last
+//!   build, so indices and the block size are unchanged: each block rebuilds
+//!   its own rows from the grid and carries its own states over (a pair's
+//!   state lives in the block of its lower index). Blocks are replaced one
+//!   at a time, so a rebuild needs memory for a few blocks, not a second
+//!   list. A near pair stays near and a far pair far.
+//! * **full** — after a re-sort or a removal: every pair's state is found
+//!   through the particles' previous indices in the old list (its vectors
+//!   negated when the re-sort swapped the pair's order, since they act on
+//!   i), and the block size is chosen again from the pair spans. Both lists
+//!   exist meanwhile, so the engine re-sorts only when locality has decayed
+//!   (`SimConfig::sort_every`).
+//!
+//! Stored states are `f32` vectors and `f64` scalars: the tangential and
+//! rolling springs keep seven significant digits between steps (each
+//! step's arithmetic is `f64`); the contact radius stays `f64` because the
+//! tangential law rescales the spring by the ratio of the new radius to the
+//! stored one, and a rounded denominator would bias that ratio the same way
+//! at every step.
 
-use std::collections::HashMap;
-
-use dem_contact::{ContactHistory, Vec3};
+use dem_contact::{ContactHistory, HistoryNeeds, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +44,225 @@ use crate::domain::Domain;
 use crate::grid::Grid;
 use crate::materials::PairMatrix;
 use crate::particles::Particles;
+
+/// Largest block of the parallel loop (partners are stored as 16-bit
+/// offsets); pairs of wider span are far.
+pub const MAX_BLOCK: usize = 1 << 16;
+
+/// The state of one near pair between steps (24 bytes): the parts of a
+/// [`ContactHistory`] that every law stack keeps.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PairState {
+    /// Tangential spring force on i (N).
+    pub tangential: [f32; 3],
+    /// Flag bits ([`ContactHistory::flags`]).
+    pub flags: u32,
+    /// Contact radius at the previous step (m).
+    pub contact_radius: f64,
+}
+
+fn to_f32(v: &Vec3) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+pub(crate) fn to_f64(v: &[f32; 3]) -> Vec3 {
+    Vec3::new(v[0] as f64, v[1] as f64, v[2] as f64)
+}
+
+/// A near pair's stored state, borrowed from its block for one evaluation.
+pub(crate) struct PackedSlot<'a> {
+    pub state: &'a mut PairState,
+    pub rolling: Option<&'a mut [f32; 3]>,
+    pub max_overlap: Option<&'a mut f64>,
+}
+
+/// Where the contact loop reads and writes a pair's history.
+pub(crate) trait HistorySlot {
+    /// Whether the stored history is the default (no contact).
+    fn is_clear(&self) -> bool;
+    /// Forgets the history.
+    fn clear(&mut self);
+    /// The history as the laws see it.
+    fn load(&self) -> ContactHistory;
+    /// Stores what the laws left.
+    fn store(&mut self, h: &ContactHistory);
+}
+
+impl HistorySlot for ContactHistory {
+    #[inline]
+    fn is_clear(&self) -> bool {
+        *self == ContactHistory::default()
+    }
+    #[inline]
+    fn clear(&mut self) {
+        *self = ContactHistory::default();
+    }
+    #[inline]
+    fn load(&self) -> ContactHistory {
+        *self
+    }
+    #[inline]
+    fn store(&mut self, h: &ContactHistory) {
+        *self = *h;
+    }
+}
+
+impl HistorySlot for PackedSlot<'_> {
+    #[inline]
+    fn is_clear(&self) -> bool {
+        *self.state == PairState::default()
+            && self.rolling.as_ref().is_none_or(|r| **r == [0.0; 3])
+            && self.max_overlap.as_ref().is_none_or(|m| **m == 0.0)
+    }
+    #[inline]
+    fn clear(&mut self) {
+        *self.state = PairState::default();
+        if let Some(r) = self.rolling.as_mut() {
+            **r = [0.0; 3];
+        }
+        if let Some(m) = self.max_overlap.as_mut() {
+            **m = 0.0;
+        }
+    }
+    #[inline]
+    fn load(&self) -> ContactHistory {
+        ContactHistory {
+            tangential: to_f64(&self.state.tangential),
+            rolling: self.rolling.as_ref().map_or(Vec3::zeros(), |r| to_f64(r)),
+            contact_radius: self.state.contact_radius,
+            max_overlap: self.max_overlap.as_ref().map_or(0.0, |m| **m),
+            flags: self.state.flags,
+        }
+    }
+    #[inline]
+    fn store(&mut self, h: &ContactHistory) {
+        debug_assert!(
+            self.rolling.is_some() || h.rolling == Vec3::zeros(),
+            "a law wrote a rolling spring but its history_needs() did not ask for one"
+        );
+        debug_assert!(
+            self.max_overlap.is_some() || h.max_overlap == 0.0,
+            "a law wrote a largest overlap but its history_needs() did not ask for one"
+        );
+        *self.state =
+            PairState { tangential: to_f32(&h.tangential), flags: h.flags, contact_radius: h.contact_radius };
+        if let Some(r) = self.rolling.as_mut() {
+            **r = to_f32(&h.rolling);
+        }
+        if let Some(m) = self.max_overlap.as_mut() {
+            **m = h.max_overlap;
+        }
+    }
+}
+
+/// The rows of one block of particles.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct BlockRows {
+    /// `start[r]..start[r+1]` are the entries of the block's r-th particle.
+    pub start: Vec<u32>,
+    /// Partner of each entry as `j − i − 1` (spans are at most the block
+    /// size, at most [`MAX_BLOCK`]).
+    pub offset: Vec<u16>,
+    /// State of each entry.
+    pub state: Vec<PairState>,
+    /// Rolling spring of each entry; empty unless the law needs it.
+    pub rolling: Vec<[f32; 3]>,
+    /// Largest overlap of each entry; empty unless the law needs it.
+    pub max_overlap: Vec<f64>,
+}
+
+impl BlockRows {
+    /// Entry `e`'s slot.
+    #[inline]
+    pub(crate) fn slot(&mut self, e: usize) -> PackedSlot<'_> {
+        PackedSlot {
+            state: &mut self.state[e],
+            rolling: self.rolling.get_mut(e),
+            max_overlap: self.max_overlap.get_mut(e),
+        }
+    }
+
+    /// The history of entry `e`.
+    fn history(&self, e: usize) -> ContactHistory {
+        let s = &self.state[e];
+        ContactHistory {
+            tangential: to_f64(&s.tangential),
+            rolling: self.rolling.get(e).map_or(Vec3::zeros(), to_f64),
+            contact_radius: s.contact_radius,
+            max_overlap: self.max_overlap.get(e).copied().unwrap_or(0.0),
+            flags: s.flags,
+        }
+    }
+
+    /// Partner of entry `e` in the row of particle `i`.
+    #[inline]
+    pub(crate) fn partner(&self, i: usize, e: usize) -> usize {
+        i + self.offset[e] as usize + 1
+    }
+
+    /// Entry of partner `j` in local row `r` (particle `i`), if any.
+    fn find(&self, r: usize, i: usize, j: u32) -> Option<usize> {
+        let lo = *self.start.get(r)? as usize;
+        let hi = *self.start.get(r + 1)? as usize;
+        let off = (j as usize).checked_sub(i + 1).and_then(|o| u16::try_from(o).ok())?;
+        self.offset[lo..hi].binary_search(&off).ok().map(|k| lo + k)
+    }
+
+    fn push(&mut self, i: usize, j: u32, h: &ContactHistory, needs: HistoryNeeds) {
+        self.offset.push((j as usize - i - 1) as u16);
+        self.push_state(h, needs);
+    }
+
+    fn push_state(&mut self, h: &ContactHistory, needs: HistoryNeeds) {
+        self.state.push(PairState {
+            tangential: to_f32(&h.tangential),
+            flags: h.flags,
+            contact_radius: h.contact_radius,
+        });
+        if needs.rolling {
+            self.rolling.push(to_f32(&h.rolling));
+        }
+        if needs.max_overlap {
+            self.max_overlap.push(h.max_overlap);
+        }
+    }
+
+    fn clear(&mut self) {
+        self.start.clear();
+        self.offset.clear();
+        self.state.clear();
+        self.rolling.clear();
+        self.max_overlap.clear();
+    }
+
+    /// Copies `from` into `self`, reusing `self`'s buffers: a block that
+    /// grew gets exactly the room it needs, one that shrank a lot is
+    /// trimmed.
+    fn assign(&mut self, from: &BlockRows) {
+        fn copy<T: Copy>(to: &mut Vec<T>, from: &[T]) {
+            to.clear();
+            to.reserve_exact(from.len());
+            to.extend_from_slice(from);
+            if to.capacity() > from.len() + from.len() / 4 + 64 {
+                to.shrink_to_fit();
+            }
+        }
+        copy(&mut self.start, &from.start);
+        copy(&mut self.offset, &from.offset);
+        copy(&mut self.state, &from.state);
+        copy(&mut self.rolling, &from.rolling);
+        copy(&mut self.max_overlap, &from.max_overlap);
+    }
+
+    /// Heap bytes held.
+    fn bytes(&self) -> usize {
+        self.start.capacity() * 4
+            + self.offset.capacity() * 2
+            + self.state.capacity() * std::mem::size_of::<PairState>()
+            + self.rolling.capacity() * 12
+            + self.max_overlap.capacity() * 8
+    }
+}
 
 /// A pair outside the block window, evaluated serially.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,22 +276,42 @@ pub struct FarPair {
     pub hist: ContactHistory,
 }
 
-/// The half neighbour list with histories.
+/// The half neighbour list with contact states.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct NeighborList {
-    /// `start[i]..start[i+1]` are row i's near entries.
-    pub start: Vec<u32>,
-    /// Partner index of each near entry.
-    pub partner: Vec<u32>,
-    /// History of each near entry.
-    #[serde(with = "crate::history_serde::vec")]
-    pub hist: Vec<ContactHistory>,
-    /// Far pairs.
+    /// Block b holds the rows of particles `b·block ..`.
+    pub blocks: Vec<BlockRows>,
+    /// Far pairs, sorted by (i, j).
     pub far: Vec<FarPair>,
     /// Block size of the parallel loop (a power of two).
     pub block: usize,
-    /// Positions at the last build.
-    pub reference: Vec<Vec3>,
+    /// Particles at the last build.
+    pub particles: usize,
+    /// Which optional history parts are stored.
+    #[serde(with = "needs_serde")]
+    pub needs: HistoryNeeds,
+    /// Far pairs right after the last full build.
+    pub far_after_full: usize,
+    /// Positions at the last build, rounded to `f32`.
+    pub reference: Vec<[f32; 3]>,
+    /// Largest distance between a position at the last build and its
+    /// rounded reference (m): the displacement test adds it, so rounding
+    /// never hides a move.
+    pub reference_error: f64,
+}
+
+mod needs_serde {
+    use dem_contact::HistoryNeeds;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(n: &HistoryNeeds, s: S) -> Result<S::Ok, S::Error> {
+        (n.rolling, n.max_overlap).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<HistoryNeeds, D::Error> {
+        let (rolling, max_overlap) = <(bool, bool)>::deserialize(d)?;
+        Ok(HistoryNeeds { rolling, max_overlap })
+    }
 }
 
 /// What a build needs to know.
@@ -60,130 +322,323 @@ pub(crate) struct BuildInput<'a> {
     pub matrix: &'a PairMatrix,
     pub skin: f64,
     pub min_block: usize,
+    pub needs: HistoryNeeds,
     /// New index → previous index, when particles were re-sorted or removed.
     pub previous_index: Option<&'a [u32]>,
+}
+
+/// Sorted partners j > i of particle i within the list cut-off.
+fn candidates(inp: &BuildInput<'_>, i: usize, out: &mut Vec<u32>) {
+    let p = inp.particles;
+    out.clear();
+    let xi = p.position[i];
+    let ri = p.radius[i];
+    let mi = p.material[i];
+    inp.grid.for_each_neighbour_cell(inp.grid.coords(&xi), |cell| {
+        for &j in inp.grid.cell(cell) {
+            let ju = j as usize;
+            if ju <= i {
+                continue;
+            }
+            let cut = ri + p.radius[ju] + inp.matrix.gap(mi, p.material[ju]) + inp.skin;
+            if inp.domain.delta(&xi, &p.position[ju]).norm_squared() < cut * cut {
+                out.push(j);
+            }
+        }
+    });
+    out.sort_unstable();
 }
 
 impl NeighborList {
     /// Number of near entries plus far pairs.
     pub fn pair_count(&self) -> usize {
-        self.partner.len() + self.far.len()
+        self.blocks.iter().map(|b| b.offset.len()).sum::<usize>() + self.far.len()
     }
 
-    /// Builds a new list, carrying over histories from `self`.
+    /// Every listed pair (i < j), near ones by block and row, then far ones.
+    pub fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.histories().map(|(i, j, _)| (i, j))
+    }
+
+    /// Every listed pair (i < j) with its history as the laws see it.
+    pub fn histories(&self) -> impl Iterator<Item = (usize, usize, ContactHistory)> + '_ {
+        let b = self.block;
+        let near = self.blocks.iter().enumerate().flat_map(move |(k, blk)| {
+            (0..blk.start.len().saturating_sub(1)).flat_map(move |r| {
+                let i = k * b + r;
+                (blk.start[r] as usize..blk.start[r + 1] as usize)
+                    .map(move |e| (i, blk.partner(i, e), blk.history(e)))
+            })
+        });
+        near.chain(self.far.iter().map(|f| (f.i as usize, f.j as usize, f.hist)))
+    }
+
+    /// Heap bytes the list holds (capacities, not lengths).
+    pub fn heap_bytes(&self) -> usize {
+        self.blocks.iter().map(BlockRows::bytes).sum::<usize>()
+            + self.blocks.capacity() * std::mem::size_of::<BlockRows>()
+            + self.far.capacity() * std::mem::size_of::<FarPair>()
+    }
+
+    /// Whether far pairs have grown enough since the last full build that a
+    /// re-sort is worth it: more than twice as many as right after it, plus
+    /// 0.1 % of all pairs.
+    pub fn locality_decayed(&self) -> bool {
+        self.far.len() > 2 * self.far_after_full + self.pair_count() / 1000
+    }
+
+    /// Builds a new list, carrying over states from `self`.
     pub(crate) fn rebuild(&mut self, inp: &BuildInput<'_>) {
-        let p = inp.particles;
-        let n = p.len();
-        let chunk = 512;
-        // 1. Candidate partners of every particle, found through the grid:
-        //    per chunk one flat list and the row lengths (no per-row
-        //    allocations, which fragment the heap at every rebuild).
-        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(chunk))
-            .into_par_iter()
-            .map(|c| {
-                let mut lens = Vec::with_capacity(chunk);
-                let mut flat = Vec::with_capacity(chunk * 8);
-                for i in c * chunk..((c + 1) * chunk).min(n) {
-                    let row_start = flat.len();
-                    let xi = p.position[i];
-                    let ri = p.radius[i];
-                    let mi = p.material[i];
-                    let cc = inp.grid.coords(&xi);
-                    inp.grid.for_each_neighbour_cell(cc, |cell| {
-                        for &j in inp.grid.cell(cell) {
-                            let ju = j as usize;
-                            if ju <= i {
-                                continue;
-                            }
-                            let cut = ri + p.radius[ju] + inp.matrix.gap(mi, p.material[ju]) + inp.skin;
-                            if inp.domain.delta(&xi, &p.position[ju]).norm_squared() < cut * cut {
-                                flat.push(j);
+        let n = inp.particles.len();
+        let in_place = inp.previous_index.is_none()
+            && self.particles == n
+            && self.block > 0
+            && self.needs == inp.needs
+            && self.blocks.len() == n.div_ceil(self.block);
+        let mut reference = std::mem::take(&mut self.reference);
+        if in_place {
+            self.rebuild_in_place(inp);
+        } else {
+            self.rebuild_full(inp);
+        }
+        reference.clear();
+        reference.extend(inp.particles.position.iter().map(to_f32));
+        self.reference_error = inp
+            .particles
+            .position
+            .iter()
+            .zip(&reference)
+            .map(|(x, r)| (x - to_f64(r)).norm())
+            .fold(0.0, f64::max);
+        self.reference = reference;
+    }
+
+    fn rebuild_in_place(&mut self, inp: &BuildInput<'_>) {
+        let n = inp.particles.len();
+        let b = self.block;
+        let needs = self.needs;
+        let far_new: Vec<Vec<(u32, u32)>> = self
+            .blocks
+            .par_iter_mut()
+            .enumerate()
+            .map_init(
+                || (Vec::with_capacity(32), BlockRows::default()),
+                |(cand, scratch), (k, blk)| {
+                    let mut far = Vec::new();
+                    let rows = ((k + 1) * b).min(n) - k * b;
+                    scratch.clear();
+                    scratch.start.push(0);
+                    for r in 0..rows {
+                        let i = k * b + r;
+                        candidates(inp, i, cand);
+                        for &j in cand.iter() {
+                            if j as usize - i <= b {
+                                let h = blk.find(r, i, j).map(|e| blk.history(e)).unwrap_or_default();
+                                scratch.push(i, j, &h, needs);
+                            } else {
+                                far.push((i as u32, j));
                             }
                         }
-                    });
-                    flat[row_start..].sort_unstable();
-                    lens.push((flat.len() - row_start) as u32);
-                }
-                (lens, flat)
-            })
+                        scratch.start.push(scratch.offset.len() as u32);
+                    }
+                    blk.assign(scratch);
+                    far
+                },
+            )
             .collect();
-        let mut rows: Vec<&[u32]> = Vec::with_capacity(n);
-        for (lens, flat) in &chunks {
-            let mut at = 0usize;
-            for &l in lens {
-                rows.push(&flat[at..at + l as usize]);
-                at += l as usize;
-            }
-        }
-
-        // 2. Block size: a power of two covering all but the widest spans.
-        let mut spans: Vec<u32> =
-            rows.iter().enumerate().flat_map(|(i, r)| r.iter().map(move |&j| j - i as u32)).collect();
-        let block = if spans.is_empty() {
-            inp.min_block
-        } else {
-            let q = ((spans.len() as f64) * 0.999) as usize;
-            let q = q.min(spans.len() - 1);
-            let (_, v, _) = spans.select_nth_unstable(q);
-            (*v as usize).max(inp.min_block).next_power_of_two()
+        let old_far = std::mem::take(&mut self.far);
+        let find_far = |i: u32, j: u32| -> ContactHistory {
+            old_far.binary_search_by_key(&(i, j), |f| (f.i, f.j)).map(|k| old_far[k].hist).unwrap_or_default()
         };
+        self.far =
+            far_new.into_iter().flatten().map(|(i, j)| FarPair { i, j, hist: find_far(i, j) }).collect();
+    }
 
-        // 3. History transfer from the old list.
-        let old = std::mem::take(self);
-        let old_far: HashMap<(u32, u32), ContactHistory> =
-            old.far.iter().map(|f| ((f.i, f.j), f.hist)).collect();
-        let lookup = |a: u32, b: u32| -> ContactHistory {
-            let (oa, ob) = match inp.previous_index {
-                Some(prev) => (prev[a as usize], prev[b as usize]),
-                None => (a, b),
-            };
-            let (lo, hi, flip) = if oa < ob { (oa, ob, false) } else { (ob, oa, true) };
-            let mut h = None;
-            if (lo as usize) + 1 < old.start.len() {
-                let r = old.start[lo as usize] as usize..old.start[lo as usize + 1] as usize;
-                if let Some(k) = old.partner[r.clone()].iter().position(|&x| x == hi) {
-                    h = Some(old.hist[r.start + k]);
-                }
-            }
-            if h.is_none() {
-                h = old_far.get(&(lo, hi)).copied();
-            }
-            let mut h = h.unwrap_or_default();
-            if flip {
-                h.tangential = -h.tangential;
-                h.rolling = -h.rolling;
-            }
-            h
-        };
-
-        let mut start = Vec::with_capacity(n + 1);
-        let mut partner = Vec::new();
-        let mut far_idx = Vec::new();
-        start.push(0u32);
-        for (i, r) in rows.iter().enumerate() {
-            for &j in r.iter() {
-                if (j as usize - i) <= block {
-                    partner.push(j);
-                } else {
-                    far_idx.push((i as u32, j));
-                }
-            }
-            start.push(partner.len() as u32);
-        }
-        let hist: Vec<ContactHistory> = (0..n)
+    fn rebuild_full(&mut self, inp: &BuildInput<'_>) {
+        let n = inp.particles.len();
+        let needs = inp.needs;
+        // 1. Block size: a power of two covering all but the widest 0.1 % of
+        //    spans, from a count of spans per power of two (no list kept).
+        let counts: [u64; 33] = (0..n)
             .into_par_iter()
-            .flat_map_iter(|i| {
-                let r = start[i] as usize..start[i + 1] as usize;
-                let partner = &partner;
-                let lookup = &lookup;
-                r.map(move |k| lookup(i as u32, partner[k]))
-            })
+            .fold(
+                || (Vec::with_capacity(32), [0u64; 33]),
+                |(mut cand, mut c), i| {
+                    candidates(inp, i, &mut cand);
+                    for &j in &cand {
+                        let span = j as usize - i;
+                        c[(usize::BITS - (span - 1).leading_zeros()) as usize] += 1;
+                    }
+                    (cand, c)
+                },
+            )
+            .map(|(_, c)| c)
+            .reduce(|| [0u64; 33], |a, b| std::array::from_fn(|k| a[k] + b[k]));
+        let total: u64 = counts.iter().sum();
+        let min_block = inp.min_block.next_power_of_two();
+        let block = if total == 0 {
+            min_block
+        } else {
+            let keep = total - total / 1000;
+            let mut acc = 0u64;
+            let mut bits = 0usize;
+            for (k, &c) in counts.iter().enumerate() {
+                acc += c;
+                bits = k;
+                if acc >= keep {
+                    break;
+                }
+            }
+            (1usize << bits).max(min_block)
+        }
+        .min(MAX_BLOCK);
+
+        // 2. The old list's live states, keyed by new indices and bucketed
+        //    by the new lower index; each old block is freed once read, so
+        //    the old list and the new one never coexist.
+        let bucket = min_block.min(block);
+        let mut buckets: Vec<Carried> = (0..n.div_ceil(bucket)).map(|_| Carried::default()).collect();
+        let old = std::mem::take(self);
+        let new_of_old: Option<Vec<u32>> = inp.previous_index.map(|prev| {
+            let n_old = prev.iter().map(|&o| o as usize + 1).max().unwrap_or(0).max(old.particles);
+            let mut m = vec![u32::MAX; n_old];
+            for (new, &o) in prev.iter().enumerate() {
+                m[o as usize] = new as u32;
+            }
+            m
+        });
+        let map = |o: usize| -> Option<u32> {
+            match &new_of_old {
+                Some(m) => m.get(o).copied().filter(|&x| x != u32::MAX),
+                None => (o < n).then_some(o as u32),
+            }
+        };
+        let mut carry = |oi: usize, oj: usize, h: ContactHistory| {
+            if let (Some(a), Some(b)) = (map(oi), map(oj)) {
+                let (lo, hi, h) = if a < b { (a, b, h) } else { (b, a, flipped(h)) };
+                buckets[lo as usize / bucket].push(lo, hi, &h, needs);
+            }
+        };
+        let old_block = old.block;
+        for (k, blk) in old.blocks.into_iter().enumerate() {
+            for r in 0..blk.start.len().saturating_sub(1) {
+                for e in blk.start[r] as usize..blk.start[r + 1] as usize {
+                    let h = blk.history(e);
+                    if !h.is_clear() {
+                        let i = k * old_block + r;
+                        carry(i, blk.partner(i, e), h);
+                    }
+                }
+            }
+        }
+        for f in old.far {
+            if !f.hist.is_clear() {
+                carry(f.i as usize, f.j as usize, f.hist);
+            }
+        }
+        drop(new_of_old);
+        buckets.par_iter_mut().for_each(Carried::sort);
+
+        // 3. New rows, each block consuming its buckets.
+        let per = block / bucket;
+        let built: Vec<(BlockRows, Vec<FarPair>)> = buckets
+            .par_chunks_mut(per)
+            .enumerate()
+            .map_init(
+                || (Vec::with_capacity(32), BlockRows::default()),
+                |(cand, scratch), (k, mine)| {
+                    let mine: Vec<Carried> = mine.iter_mut().map(std::mem::take).collect();
+                    let mut far = Vec::new();
+                    let rows = ((k + 1) * block).min(n) - k * block;
+                    scratch.clear();
+                    let new = scratch;
+                    new.start.push(0);
+                    for r in 0..rows {
+                        let i = k * block + r;
+                        candidates(inp, i, cand);
+                        let from = &mine[r / bucket];
+                        for &j in cand.iter() {
+                            let h = from.find(i as u32, j).unwrap_or_default();
+                            if j as usize - i <= block {
+                                new.push(i, j, &h, needs);
+                            } else {
+                                far.push(FarPair { i: i as u32, j, hist: h });
+                            }
+                        }
+                        new.start.push(new.offset.len() as u32);
+                    }
+                    drop(mine);
+                    let mut exact = BlockRows::default();
+                    exact.assign(new);
+                    (exact, far)
+                },
+            )
             .collect();
-        let far = far_idx.iter().map(|&(i, j)| FarPair { i, j, hist: lookup(i, j) }).collect();
-        drop(spans);
-        let mut reference = old.reference;
-        reference.clear();
-        reference.extend_from_slice(&p.position);
-        *self = NeighborList { start, partner, hist, far, block, reference };
+        let mut blocks = Vec::with_capacity(built.len());
+        let mut far = Vec::new();
+        for (blk, f) in built {
+            blocks.push(blk);
+            far.extend(f);
+        }
+        let far_after_full = far.len();
+        *self = NeighborList {
+            blocks,
+            far,
+            block,
+            particles: n,
+            needs,
+            far_after_full,
+            reference: Vec::new(),
+            reference_error: 0.0,
+        };
+    }
+}
+
+/// A history with its vectors negated: the same contact seen from j.
+fn flipped(mut h: ContactHistory) -> ContactHistory {
+    h.tangential = -h.tangential;
+    h.rolling = -h.rolling;
+    h
+}
+
+/// States carried through a full rebuild for pairs whose new lower index
+/// falls in one bucket, sorted by (lower, higher) index.
+#[derive(Debug, Default)]
+struct Carried {
+    key: Vec<(u32, u32)>,
+    rows: BlockRows,
+}
+
+impl Carried {
+    fn push(&mut self, lo: u32, hi: u32, h: &ContactHistory, needs: HistoryNeeds) {
+        self.key.push((lo, hi));
+        self.rows.push_state(h, needs);
+    }
+
+    fn sort(&mut self) {
+        let mut order: Vec<u32> = (0..self.key.len() as u32).collect();
+        order.sort_unstable_by_key(|&k| self.key[k as usize]);
+        let r = &self.rows;
+        let rows = BlockRows {
+            start: Vec::new(),
+            offset: Vec::new(),
+            state: order.iter().map(|&k| r.state[k as usize]).collect(),
+            rolling: if r.rolling.is_empty() {
+                Vec::new()
+            } else {
+                order.iter().map(|&k| r.rolling[k as usize]).collect()
+            },
+            max_overlap: if r.max_overlap.is_empty() {
+                Vec::new()
+            } else {
+                order.iter().map(|&k| r.max_overlap[k as usize]).collect()
+            },
+        };
+        self.key = order.iter().map(|&k| self.key[k as usize]).collect();
+        self.rows = rows;
+    }
+
+    fn find(&self, lo: u32, hi: u32) -> Option<ContactHistory> {
+        self.key.binary_search(&(lo, hi)).ok().map(|e| self.rows.history(e))
     }
 }

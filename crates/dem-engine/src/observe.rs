@@ -14,13 +14,7 @@ pub fn contact_count<L: ContactLaw>(sim: &Simulation<L>) -> usize {
     let d = &sim.config().domain;
     let touching =
         |i: usize, j: usize| d.delta(&p.position[i], &p.position[j]).norm() <= p.radius[i] + p.radius[j];
-    let mut n = 0;
-    for i in 0..p.len().min(nl.start.len().saturating_sub(1)) {
-        for e in nl.start[i] as usize..nl.start[i + 1] as usize {
-            n += touching(i, nl.partner[e] as usize) as usize;
-        }
-    }
-    n + nl.far.iter().filter(|f| touching(f.i as usize, f.j as usize)).count()
+    nl.pairs().filter(|&(i, j)| i < p.len() && j < p.len() && touching(i, j)).count()
 }
 
 /// Mean overlap of the particle-particle contacts over the mean radius of
@@ -38,13 +32,8 @@ pub fn mean_overlap_ratio<L: ContactLaw>(sim: &Simulation<L>) -> f64 {
             n += 1;
         }
     };
-    for i in 0..p.len().min(nl.start.len().saturating_sub(1)) {
-        for e in nl.start[i] as usize..nl.start[i + 1] as usize {
-            add(i, nl.partner[e] as usize);
-        }
-    }
-    for f in &nl.far {
-        add(f.i as usize, f.j as usize);
+    for (i, j) in nl.pairs().filter(|&(i, j)| i < p.len() && j < p.len()) {
+        add(i, j);
     }
     if n == 0 {
         0.0

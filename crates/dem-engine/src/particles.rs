@@ -68,6 +68,19 @@ impl Particles {
         0.4 * self.mass[i] * self.radius[i] * self.radius[i]
     }
 
+    /// Makes room for `n` more particles, exactly (no growth slack).
+    pub(crate) fn reserve_exact(&mut self, n: usize) {
+        self.position.reserve_exact(n);
+        self.velocity.reserve_exact(n);
+        self.omega.reserve_exact(n);
+        self.force.reserve_exact(n);
+        self.torque.reserve_exact(n);
+        self.radius.reserve_exact(n);
+        self.mass.reserve_exact(n);
+        self.material.reserve_exact(n);
+        self.id.reserve_exact(n);
+    }
+
     pub(crate) fn push(&mut self, p: &ParticleSpec, mass: f64, id: u64) {
         self.position.push(p.position);
         self.velocity.push(p.velocity);
@@ -80,27 +93,77 @@ impl Particles {
         self.id.push(id);
     }
 
-    /// Reorders every array so that new index `k` holds old index `perm[k]`.
+    /// Reorders every array so that new index `k` holds old index `perm[k]`
+    /// (a permutation of all indices), in place: each array follows the
+    /// permutation's cycles, so no second copy of the particles is held.
     pub(crate) fn permute(&mut self, perm: &[u32]) {
-        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32]) {
-            let out: Vec<T> = perm.iter().map(|&k| v[k as usize]).collect();
-            *v = out;
+        debug_assert_eq!(perm.len(), self.len());
+        let mut done = vec![0u64; perm.len().div_ceil(64)];
+        let mut apply = |v: &mut dyn FnMut(usize, Option<usize>)| {
+            done.iter_mut().for_each(|w| *w = 0);
+            for k in 0..perm.len() {
+                if done[k / 64] >> (k % 64) & 1 == 1 {
+                    continue;
+                }
+                // Gather along the cycle through k: slot j takes perm[j].
+                let mut j = k;
+                loop {
+                    done[j / 64] |= 1 << (j % 64);
+                    let src = perm[j] as usize;
+                    if src == k {
+                        v(j, None);
+                        break;
+                    }
+                    v(j, Some(src));
+                    j = src;
+                }
+            }
+        };
+        fn gather<T: Copy>(a: &mut [T]) -> impl FnMut(usize, Option<usize>) + '_ {
+            let mut first = None;
+            move |j, src| match src {
+                Some(s) => {
+                    if first.is_none() {
+                        first = Some(a[j]);
+                    }
+                    a[j] = a[s];
+                }
+                None => {
+                    if let Some(f) = first.take() {
+                        a[j] = f;
+                    }
+                }
+            }
         }
-        apply(&mut self.position, perm);
-        apply(&mut self.velocity, perm);
-        apply(&mut self.omega, perm);
-        apply(&mut self.force, perm);
-        apply(&mut self.torque, perm);
-        apply(&mut self.radius, perm);
-        apply(&mut self.mass, perm);
-        apply(&mut self.material, perm);
-        apply(&mut self.id, perm);
+        apply(&mut gather(&mut self.position));
+        apply(&mut gather(&mut self.velocity));
+        apply(&mut gather(&mut self.omega));
+        apply(&mut gather(&mut self.force));
+        apply(&mut gather(&mut self.torque));
+        apply(&mut gather(&mut self.radius));
+        apply(&mut gather(&mut self.mass));
+        apply(&mut gather(&mut self.material));
+        apply(&mut gather(&mut self.id));
     }
 
     /// Keeps only particles for which `keep[i]` is true, in order.
     pub(crate) fn retain(&mut self, keep: &[bool]) {
-        let perm: Vec<u32> = (0..self.len() as u32).filter(|&i| keep[i as usize]).collect();
-        self.permute(&perm);
+        fn keep_only<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut k = 0;
+            v.retain(|_| {
+                k += 1;
+                keep[k - 1]
+            });
+        }
+        keep_only(&mut self.position, keep);
+        keep_only(&mut self.velocity, keep);
+        keep_only(&mut self.omega, keep);
+        keep_only(&mut self.force, keep);
+        keep_only(&mut self.torque, keep);
+        keep_only(&mut self.radius, keep);
+        keep_only(&mut self.mass, keep);
+        keep_only(&mut self.material, keep);
+        keep_only(&mut self.id, keep);
     }
 
     /// Total kinetic energy, translational plus rotational (J).

@@ -114,6 +114,7 @@ impl<L: ContactLaw> Simulation<L> {
     /// Adds particles; returns their ids. Mass comes from the material's density.
     pub fn add_particles(&mut self, specs: &[ParticleSpec]) -> Result<Vec<u64>, EngineError> {
         let mut ids = Vec::with_capacity(specs.len());
+        self.particles.reserve_exact(specs.len());
         for (k, p) in specs.iter().enumerate() {
             let m = self.table.materials.get(p.material as usize).ok_or_else(|| {
                 EngineError::config(format!("particles[{k}].material"), format!("no material {}", p.material))
@@ -295,13 +296,8 @@ impl<L: ContactLaw> Simulation<L> {
             }
             Ok(())
         };
-        for i in 0..p.len() {
-            for e in nl.start[i] as usize..nl.start[i + 1] as usize {
-                check(i, nl.partner[e] as usize)?;
-            }
-        }
-        for f in &nl.far {
-            check(f.i as usize, f.j as usize)?;
+        for (i, j) in nl.pairs() {
+            check(i, j)?;
         }
         Ok(())
     }
@@ -319,8 +315,11 @@ impl<L: ContactLaw> Simulation<L> {
         }
         let grid = self.grid.as_mut().expect("prepared");
         grid.bin(&self.particles.position);
-        let sort =
-            force_sort || (self.config.sort_every > 0 && self.rebuilds % self.config.sort_every as u64 == 0);
+        // Re-sort when asked, at the configured interval, or when locality
+        // has decayed (far pairs, which the serial loop evaluates, grew).
+        let sort = force_sort
+            || (self.config.sort_every > 0 && self.rebuilds % self.config.sort_every as u64 == 0)
+            || self.neighbors.locality_decayed();
         if sort {
             let order = grid.sorted.clone();
             self.particles.permute(&order);
@@ -344,6 +343,7 @@ impl<L: ContactLaw> Simulation<L> {
             matrix: &self.matrix,
             skin: self.skin,
             min_block: self.config.min_block,
+            needs: self.law.history_needs(),
             previous_index: prev.as_deref(),
         };
         self.neighbors.rebuild(&input);
@@ -430,7 +430,8 @@ impl<L: ContactLaw> Simulation<L> {
                         out.leaving += 1;
                     }
                     if have_reference {
-                        out.max_disp2 = out.max_disp2.max(domain.delta(&x[k], &reference[i]).norm_squared());
+                        let r = crate::neighbor::to_f64(&reference[i]);
+                        out.max_disp2 = out.max_disp2.max(domain.delta(&x[k], &r).norm_squared());
                     }
                 }
                 out
@@ -444,7 +445,11 @@ impl<L: ContactLaw> Simulation<L> {
 
         // Removal of particles that left; rebuild when particles or walls
         // moved more than half the skin.
-        let disp = if have_reference { summary.max_disp2.sqrt() } else { f64::INFINITY };
+        let disp = if have_reference {
+            summary.max_disp2.sqrt() + self.neighbors.reference_error
+        } else {
+            f64::INFINITY
+        };
         let wall_disp = self
             .walls
             .iter()
@@ -546,5 +551,15 @@ impl<L: ContactLaw> Simulation<L> {
             return self.prepare();
         }
         self.rebuild(false, None)
+    }
+
+    /// Re-sorts the particles by grid cell and rebuilds the neighbour list
+    /// from scratch, keeping histories. The engine does this by itself when
+    /// locality has decayed ([`SimConfig::sort_every`]).
+    pub fn resort(&mut self) -> Result<(), EngineError> {
+        if !self.prepared {
+            return self.prepare();
+        }
+        self.rebuild(true, None)
     }
 }

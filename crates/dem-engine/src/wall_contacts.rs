@@ -129,7 +129,8 @@ impl MeshCandidates {
             }
         }
         if binned.is_empty() {
-            self.start = vec![0; n + 1];
+            // No mesh: no per-particle rows at all (`of` returns none).
+            self.start = Vec::new();
             self.cand.clear();
             return;
         }

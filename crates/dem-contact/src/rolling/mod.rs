@@ -12,6 +12,7 @@ pub use epsd::{EpsdParams, EpsdStiffness};
 
 use serde::{Deserialize, Serialize};
 
+use crate::context::HistoryNeeds;
 use crate::context::{ContactContext, Vec3};
 use crate::law::ContactLaw;
 
@@ -41,6 +42,10 @@ pub(crate) fn rolling_velocity(ctx: &ContactContext<'_>) -> Vec3 {
 }
 
 impl ContactLaw for RollingResistance {
+    fn history_needs(&self) -> HistoryNeeds {
+        HistoryNeeds { rolling: matches!(self, RollingResistance::Epsd(_)), ..HistoryNeeds::NONE }
+    }
+
     #[inline]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         if !ctx.forces.interacting {
