@@ -13,8 +13,9 @@ use crate::error::CalibError;
 use crate::parameter::Parameter;
 
 /// Bumped whenever a change to the engine or scenarios changes results, so
-/// that old cache entries are not reused.
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r7");
+/// that old cache entries are not reused. r8: pair histories stored as
+/// `f32` springs and particles re-sorted only when locality decays.
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r8");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

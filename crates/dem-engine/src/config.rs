@@ -60,7 +60,7 @@ pub struct SimConfig {
     /// rebuilds (0: only when needed). The engine re-sorts anyway when
     /// locality has decayed: when the pairs too far apart in index for the
     /// parallel loop are more than twice as many as after the last sort,
-    /// plus 0.1 % of all pairs. A re-sort rebuild holds the old and the new
+    /// plus 1 % of all pairs. A re-sort rebuild holds the old and the new
     /// neighbour list at once; an ordinary one rebuilds block by block.
     /// Default: 0.
     pub sort_every: u32,

@@ -382,9 +382,11 @@ impl NeighborList {
 
     /// Whether far pairs have grown enough since the last full build that a
     /// re-sort is worth it: more than twice as many as right after it, plus
-    /// 0.1 % of all pairs.
+    /// 1 % of all pairs. Far pairs run on one thread, so 1 % of them costs
+    /// about 0.5 % of a two-thread step; a re-sort costs a full rebuild and,
+    /// for a while, the memory of a second list.
     pub fn locality_decayed(&self) -> bool {
-        self.far.len() > 2 * self.far_after_full + self.pair_count() / 1000
+        self.far.len() > 2 * self.far_after_full + self.pair_count() / 100
     }
 
     /// Builds a new list, carrying over states from `self`.
