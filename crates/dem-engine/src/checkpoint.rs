@@ -21,7 +21,13 @@ use crate::simulation::Simulation;
 use crate::wall_contacts::{MeshCandidates, WallContacts};
 use crate::walls::{Wall, WallLoad};
 
-const FORMAT: &str = "dem-engine-checkpoint-1";
+/// Format 2: the neighbour list in per-block rows with compact pair states.
+const FORMAT: &str = "dem-engine-checkpoint-2";
+
+#[derive(Deserialize)]
+struct Head {
+    format: String,
+}
 
 #[derive(Serialize, Deserialize)]
 struct State {
@@ -90,13 +96,18 @@ impl<L: ContactLaw> Simulation<L> {
     pub fn restore(path: &Path, law: L) -> Result<Self, EngineError> {
         let name = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|source| EngineError::Io { path: name.clone(), source })?;
-        let s: State = serde_json::from_slice(&bytes)
-            .map_err(|e| EngineError::Checkpoint { path: name.clone(), reason: e.to_string() })?;
-        if s.format != FORMAT {
-            return Err(EngineError::Checkpoint {
-                path: name,
-                reason: format!("unknown format {:?}", s.format),
-            });
+        let bad = |reason: String| EngineError::Checkpoint { path: name.clone(), reason };
+        let head: Head = serde_json::from_slice(&bytes).map_err(|e| bad(e.to_string()))?;
+        if head.format != FORMAT {
+            return Err(bad(format!("format {:?}, this engine reads {FORMAT:?}", head.format)));
+        }
+        let s: State = serde_json::from_slice(&bytes).map_err(|e| bad(e.to_string()))?;
+        let needs = law.history_needs();
+        if s.neighbors.needs != needs {
+            return Err(bad(format!(
+                "written with a contact law that stores {:?}, but this law needs {needs:?}: restore with the law the run was made with",
+                s.neighbors.needs
+            )));
         }
         let mut sim = Simulation::new(s.config, law, s.table)?;
         sim.matrix.set_gaps(&sim.law, s.gap_radius);

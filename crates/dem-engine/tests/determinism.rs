@@ -83,5 +83,19 @@ fn checkpoint_restart_equals_an_uninterrupted_run() {
     assert_eq!(state_hash(&straight), state_hash(&resumed));
     assert_eq!(straight.wall_loads(), resumed.wall_loads());
     assert_eq!(straight.time().to_bits(), resumed.time().to_bits());
+
+    // A law that needs other stored history parts is refused, by name.
+    let epsd = HertzMindlinJkr {
+        rolling: dem_engine::dem_contact::RollingResistance::Epsd(Default::default()),
+        ..Default::default()
+    };
+    let err = Simulation::restore(&path, epsd).err().expect("refused").to_string();
+    assert!(err.contains("state.json") && err.contains("restore with the law"), "{err}");
+    // So is another format.
+    let text =
+        std::fs::read_to_string(&path).unwrap().replace("dem-engine-checkpoint-2", "dem-engine-checkpoint-1");
+    std::fs::write(&path, text).unwrap();
+    let err = Simulation::restore(&path, HertzMindlinJkr::default()).err().expect("refused").to_string();
+    assert!(err.contains("dem-engine-checkpoint-1"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
