@@ -69,6 +69,22 @@ pub(crate) fn to_f64(v: &[f32; 3]) -> Vec3 {
     Vec3::new(v[0] as f64, v[1] as f64, v[2] as f64)
 }
 
+/// The history the laws see, from a stored state and its optional parts.
+fn unpack(s: &PairState, rolling: Option<&[f32; 3]>, max_overlap: Option<f64>) -> ContactHistory {
+    ContactHistory {
+        tangential: to_f64(&s.tangential),
+        rolling: rolling.map_or(Vec3::zeros(), to_f64),
+        contact_radius: s.contact_radius,
+        max_overlap: max_overlap.unwrap_or(0.0),
+        flags: s.flags,
+    }
+}
+
+/// The stored state of a history (its optional parts go separately).
+fn pack(h: &ContactHistory) -> PairState {
+    PairState { tangential: to_f32(&h.tangential), flags: h.flags, contact_radius: h.contact_radius }
+}
+
 /// A near pair's stored state, borrowed from its block for one evaluation.
 pub(crate) struct PackedSlot<'a> {
     pub state: &'a mut PairState,
@@ -126,13 +142,7 @@ impl HistorySlot for PackedSlot<'_> {
     }
     #[inline]
     fn load(&self) -> ContactHistory {
-        ContactHistory {
-            tangential: to_f64(&self.state.tangential),
-            rolling: self.rolling.as_ref().map_or(Vec3::zeros(), |r| to_f64(r)),
-            contact_radius: self.state.contact_radius,
-            max_overlap: self.max_overlap.as_ref().map_or(0.0, |m| **m),
-            flags: self.state.flags,
-        }
+        unpack(self.state, self.rolling.as_deref(), self.max_overlap.as_deref().copied())
     }
     #[inline]
     fn store(&mut self, h: &ContactHistory) {
@@ -144,8 +154,7 @@ impl HistorySlot for PackedSlot<'_> {
             self.max_overlap.is_some() || h.max_overlap == 0.0,
             "a law wrote a largest overlap but its history_needs() did not ask for one"
         );
-        *self.state =
-            PairState { tangential: to_f32(&h.tangential), flags: h.flags, contact_radius: h.contact_radius };
+        *self.state = pack(h);
         if let Some(r) = self.rolling.as_mut() {
             **r = to_f32(&h.rolling);
         }
@@ -184,14 +193,7 @@ impl BlockRows {
 
     /// The history of entry `e`.
     fn history(&self, e: usize) -> ContactHistory {
-        let s = &self.state[e];
-        ContactHistory {
-            tangential: to_f64(&s.tangential),
-            rolling: self.rolling.get(e).map_or(Vec3::zeros(), to_f64),
-            contact_radius: s.contact_radius,
-            max_overlap: self.max_overlap.get(e).copied().unwrap_or(0.0),
-            flags: s.flags,
-        }
+        unpack(&self.state[e], self.rolling.get(e), self.max_overlap.get(e).copied())
     }
 
     /// Partner of entry `e` in the row of particle `i`.
@@ -214,11 +216,7 @@ impl BlockRows {
     }
 
     fn push_state(&mut self, h: &ContactHistory, needs: HistoryNeeds) {
-        self.state.push(PairState {
-            tangential: to_f32(&h.tangential),
-            flags: h.flags,
-            contact_radius: h.contact_radius,
-        });
+        self.state.push(pack(h));
         if needs.rolling {
             self.rolling.push(to_f32(&h.rolling));
         }
