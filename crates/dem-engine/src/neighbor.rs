@@ -251,15 +251,6 @@ impl BlockRows {
         copy(&mut self.rolling, &from.rolling);
         copy(&mut self.max_overlap, &from.max_overlap);
     }
-
-    /// Heap bytes held.
-    fn bytes(&self) -> usize {
-        self.start.capacity() * 4
-            + self.offset.capacity() * 2
-            + self.state.capacity() * std::mem::size_of::<PairState>()
-            + self.rolling.capacity() * 12
-            + self.max_overlap.capacity() * 8
-    }
 }
 
 /// A pair outside the block window, evaluated serially.
@@ -371,18 +362,11 @@ impl NeighborList {
         near.chain(self.far.iter().map(|f| (f.i as usize, f.j as usize, f.hist)))
     }
 
-    /// Heap bytes the list holds (capacities, not lengths).
-    pub fn heap_bytes(&self) -> usize {
-        self.blocks.iter().map(BlockRows::bytes).sum::<usize>()
-            + self.blocks.capacity() * std::mem::size_of::<BlockRows>()
-            + self.far.capacity() * std::mem::size_of::<FarPair>()
-    }
-
     /// Whether far pairs have grown enough since the last full build that a
     /// re-sort is worth it: more than twice as many as right after it, plus
-    /// 1 % of all pairs. Far pairs run on one thread, so 1 % of them costs
-    /// about 0.5 % of a two-thread step; a re-sort costs a full rebuild and,
-    /// for a while, the memory of a second list.
+    /// 1 % of all pairs. Far pairs run on one thread: at 1 % of the pair
+    /// work, Amdahl's law caps two threads at 1.98× (not measured); a
+    /// re-sort costs a full rebuild.
     pub fn locality_decayed(&self) -> bool {
         self.far.len() > 2 * self.far_after_full + self.pair_count() / 100
     }
@@ -458,7 +442,8 @@ impl NeighborList {
         let n = inp.particles.len();
         let needs = inp.needs;
         // 1. Block size: a power of two covering all but the widest 0.1 % of
-        //    spans, from a count of spans per power of two (no list kept).
+        //    spans, from a count of spans per power of two (no list kept; the
+        //    price is a second pass over the grid, at full rebuilds only).
         let counts: [u64; 33] = (0..n)
             .into_par_iter()
             .fold(
