@@ -14,8 +14,10 @@ use crate::parameter::Parameter;
 
 /// Bumped whenever a change to the engine or scenarios changes results, so
 /// that old cache entries are not reused. r8: pair histories stored as
-/// `f32` springs and particles re-sorted only when locality decays.
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r8");
+/// `f32` springs and particles re-sorted only when locality decays. r9:
+/// the JKR contact radius takes a cube root within 1 ulp of the correctly
+/// rounded one, and collapses record their angle history.
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r9");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -78,7 +78,7 @@ impl CapillaryBridge {
     /// Rupture distance S_c (m) of a bridge of volume `v`.
     #[inline]
     pub fn rupture_distance(&self, v: f64) -> f64 {
-        (1.0 + 0.5 * self.contact_angle) * v.cbrt()
+        (1.0 + 0.5 * self.contact_angle) * crate::cbrt(v)
     }
 
     /// Attractive force magnitude (N, ≥ 0) at gap `gap` (m; ≤ 0 in contact)

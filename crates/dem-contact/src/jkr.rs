@@ -97,7 +97,7 @@ pub fn overlap_from_radius(pair: &PairConstants, r_eff: f64, a: f64) -> f64 {
 /// Break-off contact radius `a_c` (m).
 #[inline]
 pub fn break_off_radius(pair: &PairConstants, r_eff: f64) -> f64 {
-    pair.jkr_ac_coef * r_eff.powf(2.0 / 3.0)
+    pair.jkr_ac_coef * crate::cbrt(r_eff * r_eff)
 }
 
 /// Break-off overlap `δ_c = δ(a_c)` (m, negative when γ > 0).
@@ -123,7 +123,7 @@ pub fn contact_radius(pair: &PairConstants, r_eff: f64, delta: f64) -> f64 {
     let q = -rc * rc / 8.0;
     let disc = q * q / 4.0 + p * p * p / 27.0;
     let m = if disc >= 0.0 {
-        let u = (-q / 2.0 + disc.sqrt()).cbrt();
+        let u = crate::cbrt(-q / 2.0 + disc.sqrt());
         let v = -p / (3.0 * u);
         if p >= 0.0 {
             // m = u + v without cancellation: (u³ + v³)/(u² − uv + v²).

@@ -31,6 +31,7 @@
 //! rolling) and cite their source where EDEM is silent.
 
 mod capillary;
+mod cbrt;
 mod constants;
 mod context;
 mod error;
@@ -47,6 +48,7 @@ mod standard;
 mod timestep;
 
 pub use capillary::CapillaryBridge;
+pub use cbrt::cbrt;
 pub use constants::{damping_factor, PairConstants};
 pub use context::{
     ContactContext, ContactForces, ContactGeometry, ContactHistory, ContactKinematics, HistoryNeeds, Vec3,

@@ -516,22 +516,32 @@ impl<L: ContactLaw> Simulation<L> {
     }
 
     /// Advances `n` steps.
+    ///
+    /// The steps run on a rayon worker thread (the caller's own when it is
+    /// one, otherwise one of the global pool's, the caller waiting): every
+    /// parallel loop of a step called from outside the pool would hand its
+    /// work to the pool and sleep until it is done, two context switches
+    /// per loop, which cost 10 % of a 2 000-particle collapse.
     pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
-        for _ in 0..n {
-            self.step()?;
-        }
-        Ok(())
+        rayon::scope(|_| {
+            for _ in 0..n {
+                self.step()?;
+            }
+            Ok(())
+        })
     }
 
-    /// Advances until `t_end` (s).
+    /// Advances until `t_end` (s), on a rayon worker as [`Simulation::run`].
     pub fn run_until(&mut self, t_end: f64) -> Result<(), EngineError> {
         if !self.prepared {
             self.prepare()?;
         }
-        while self.time + 0.5 * self.dt < t_end {
-            self.step()?;
-        }
-        Ok(())
+        rayon::scope(|_| {
+            while self.time + 0.5 * self.dt < t_end {
+                self.step()?;
+            }
+            Ok(())
+        })
     }
 }
 
