@@ -24,11 +24,22 @@ pub struct Collapse {
     /// preset; `--fidelity` then only names it in the output.
     #[arg(long)]
     config: Option<PathBuf>,
+    /// Print the preset's config as JSON (a template for `--config`) and exit.
+    #[arg(long)]
+    print_config: bool,
+    /// Also write every observable, profiles included (the surface and the
+    /// angle history), to this JSON file.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 pub fn run(args: Collapse) -> anyhow::Result<()> {
-    let model = load_model(args.model.as_deref())?;
     let f = args.fidelity.preset();
+    if args.print_config {
+        println!("{}", serde_json::to_string_pretty(&CollapseConfig::preset(f))?);
+        return Ok(());
+    }
+    let model = load_model(args.model.as_deref())?;
     let t0 = std::time::Instant::now();
     let cfg = match &args.config {
         Some(p) => {
@@ -44,6 +55,10 @@ pub fn run(args: Collapse) -> anyhow::Result<()> {
     obs.provenance.fidelity =
         if args.config.is_some() { "custom".into() } else { format!("{f:?}").to_lowercase() };
     obs.scalar("wall_clock_seconds", t0.elapsed().as_secs_f64(), "s");
+    if let Some(path) = &args.out {
+        std::fs::write(path, serde_json::to_string_pretty(&obs)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
     obs.profiles.clear();
     println!("{}", serde_json::to_string(&obs.scalars)?);
     Ok(())

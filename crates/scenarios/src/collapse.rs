@@ -103,8 +103,17 @@ pub struct CollapseConfig {
     pub station_width: f64,
     /// Band of the maximum height over which the slope is fitted.
     pub slope_band: (f64, f64),
-    /// Time step (s); `None`: 20 % of the Rayleigh step.
+    /// Time step (s); `None`: `rayleigh_fraction` of the Rayleigh step.
     pub time_step: Option<f64>,
+    /// Fraction of the Rayleigh step used when `time_step` is `None`, in
+    /// (0, 0.4] (0.4 is the engine's stability limit). Presets, and when a
+    /// file omits it: 0.2 (the paper's 20 %).
+    #[serde(default = "default_rayleigh_fraction")]
+    pub rayleigh_fraction: f64,
+}
+
+fn default_rayleigh_fraction() -> f64 {
+    0.2
 }
 
 fn is_false(b: &bool) -> bool {
@@ -137,6 +146,7 @@ impl CollapseConfig {
             station_width: 5e-3,
             slope_band: (0.2, 0.8),
             time_step: None,
+            rayleigh_fraction: default_rayleigh_fraction(),
         };
         match f {
             Fidelity::Paper => paper,
@@ -204,6 +214,12 @@ impl CollapseConfig {
                 return bad("release.speed", format!("{speed} must be > 0"));
             }
         }
+        if !(self.rayleigh_fraction > 0.0 && self.rayleigh_fraction <= 0.4) {
+            return bad(
+                "rayleigh_fraction",
+                format!("{} must lie in (0, 0.4] (0.4: the stability limit)", self.rayleigh_fraction),
+            );
+        }
         if !(0.0 <= self.slope_band.0 && self.slope_band.0 < self.slope_band.1 && self.slope_band.1 <= 1.0) {
             return bad("slope_band", "must satisfy 0 <= low < high <= 1".into());
         }
@@ -220,6 +236,27 @@ enum Verdict {
     /// Neither: too few slope stations and a front far out (a cohesive
     /// slab that broke off); the angle is reported missing (NaN).
     Unmeasured,
+}
+
+/// The measured angle after the release, at every rest-test window and at
+/// the end: 90° while the block stands, missing (NaN) when unmeasured. It
+/// shows whether a heap that ran to the longest flow time was still
+/// changing.
+#[derive(Default)]
+struct AngleHistory {
+    time: Vec<f64>,
+    angle: Vec<f64>,
+}
+
+impl AngleHistory {
+    fn push(&mut self, t: f64, v: Verdict) {
+        self.time.push(t);
+        self.angle.push(match v {
+            Verdict::Heap(a) => a,
+            Verdict::Stands => 90.0,
+            Verdict::Unmeasured => f64::NAN,
+        });
+    }
 }
 
 /// Reads a surface profile and the front (the farthest particle's edge).
@@ -301,7 +338,12 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
         max: [l + cfg.runout_length, w + y_margin, 2.0 * fill_height + 0.02],
         periodic: [false, cfg.periodic_width, false],
     };
-    let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
+    let config = SimConfig {
+        domain,
+        time_step: cfg.time_step,
+        rayleigh_fraction: cfg.rayleigh_fraction,
+        ..SimConfig::default()
+    };
     let mut sim = Simulation::new(config, (model.laws, extra), model.table()?)?;
     let specs = fill_growing(
         [0.0; 3],
@@ -361,6 +403,8 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     let mut last_verdict = verdict(cfg, &last.1, last.0, r);
     let mut last_time = sim.time();
     let mut rest = RestReason::None;
+    let mut history = AngleHistory::default();
+    history.push(sim.time() - t_release, last_verdict);
     while sim.time() < t_release + cfg.flow_time.1 {
         sim.run(every)?;
         let elapsed = sim.time() - t_release;
@@ -371,6 +415,7 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
         if sim.step_count() % window_steps < every {
             let now = measure(&sim);
             let now_verdict = verdict(cfg, &now.1, now.0, r);
+            history.push(elapsed, now_verdict);
             let same = match (now_verdict, last_verdict) {
                 (Verdict::Stands, Verdict::Stands) | (Verdict::Unmeasured, Verdict::Unmeasured) => true,
                 (Verdict::Heap(a), Verdict::Heap(b)) => (a - b).abs() < cfg.rest_angle_tolerance,
@@ -415,6 +460,11 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     obs.scalar("at_rest_after_release", rest.code(), "");
     obs.scalar("particles", p.len() as f64, "");
     obs.scalar("particles_lost", sim.removed_count() as f64, "");
+    history.push(sim.time() - t_release, v);
+    obs.profiles.insert(
+        "angle_history".into(),
+        Profile { x: history.time, y: history.angle, x_unit: "s".into(), y_unit: "deg".into() },
+    );
     obs.profiles.insert(
         "surface".into(),
         Profile { x: profile.x, y: profile.h, x_unit: "m".into(), y_unit: "m".into() },
