@@ -16,7 +16,9 @@ use crate::parameter::Parameter;
 /// that old cache entries are not reused. r8: pair histories stored as
 /// `f32` springs and particles re-sorted only when locality decays. r9:
 /// the JKR contact radius takes a cube root within 1 ulp of the correctly
-/// rounded one, and collapses record their angle history.
+/// rounded one, pair-loop blocks may be as small as 128 particles (sums
+/// in another order), collapses record their angle history and `quick`
+/// ones flow for at most 1.0 s.
 pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r9");
 
 /// The scenario of a run, with its full config.

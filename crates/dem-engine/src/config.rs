@@ -64,9 +64,14 @@ pub struct SimConfig {
     /// neighbour list at once; an ordinary one rebuilds block by block.
     /// Default: 0.
     pub sort_every: u32,
-    /// Smallest block of the parallel pair loop (particles). It fixes the
-    /// order of floating-point sums, so it never depends on the thread
-    /// count. Default: 1024.
+    /// Smallest block of the parallel pair loop (particles; rounded up to
+    /// a power of two). Blocks are otherwise as wide as 99.9 % of the
+    /// pairs' index spans, and the loop runs even blocks, then odd ones, in
+    /// parallel: a system of fewer than four blocks has no parallel pair
+    /// loop. The block size fixes the order of floating-point sums, so it
+    /// never depends on the thread count. Default: 128 (at 1024 a
+    /// 2 000-particle collapse had two blocks and ran no faster on two
+    /// threads than on one; at 128, 1.40× faster, and 1.5 % slower on one).
     pub min_block: usize,
     /// Largest initial overlap allowed, as a fraction of the smaller radius.
     /// Default: 0.05.
@@ -86,7 +91,7 @@ impl Default for SimConfig {
             allow_unstable_time_step: false,
             skin: None,
             sort_every: 0,
-            min_block: 1024,
+            min_block: 128,
             max_initial_overlap: 0.05,
             removal_regions: Vec::new(),
         }

@@ -154,7 +154,7 @@ impl CollapseConfig {
                 box_width: 0.025,
                 periodic_width: true,
                 particles: 2000,
-                flow_time: (0.2, 1.5),
+                flow_time: (0.2, 1.0),
                 ..paper
             },
             Fidelity::Test => Self {
