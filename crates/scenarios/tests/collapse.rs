@@ -89,6 +89,18 @@ fn angle_grows_with_friction_and_the_block_stands_at_high_cohesion() {
     let s = test_run(&sticky);
     assert_eq!(s.get("angle_of_repose"), Some(90.0), "{:?}", s.scalars);
     assert_eq!(s.get("particles_lost"), Some(0.0));
+    // The angle history starts at the release, runs forward, and ends with
+    // the reported angle (90° while a block stands).
+    for (o, name) in [(&a_loose, "loose"), (&a_rough, "rough"), (&s, "sticky")] {
+        let h = &o.profiles["angle_history"];
+        assert_eq!((h.x_unit.as_str(), h.y_unit.as_str()), ("s", "deg"));
+        assert!(h.x.len() >= 3 && h.x[0] == 0.0, "{name}: {:?}", h.x);
+        assert!(h.x.windows(2).all(|w| w[1] >= w[0]), "{name}: {:?}", h.x);
+        let end = o.get("time_to_rest").unwrap();
+        assert!((h.x[h.x.len() - 1] - end).abs() < 1e-12, "{name}: ends at {end}");
+        assert_eq!(h.y[h.y.len() - 1].to_bits(), o.get("angle_of_repose").unwrap().to_bits(), "{name}");
+    }
+    assert_eq!(s.profiles["angle_history"].y.last(), Some(&90.0));
 }
 
 #[test]
@@ -118,6 +130,17 @@ fn bad_configs_name_the_field() {
     let mut c = CollapseConfig::preset(Fidelity::Test);
     c.mirror_far_side = true;
     assert!(run_collapse(&m, &c, 1).unwrap_err().to_string().starts_with("mirror_far_side"));
+    for bad in [0.0, 0.5, f64::NAN] {
+        let mut c = CollapseConfig::preset(Fidelity::Test);
+        c.rayleigh_fraction = bad;
+        let e = run_collapse(&m, &c, 1).unwrap_err().to_string();
+        assert!(e.starts_with("rayleigh_fraction"), "{bad}: {e}");
+    }
+    // A file written before the field existed reads as the paper's 20 %.
+    let mut v = serde_json::to_value(CollapseConfig::preset(Fidelity::Test)).unwrap();
+    v.as_object_mut().unwrap().remove("rayleigh_fraction");
+    let c: CollapseConfig = serde_json::from_value(v).unwrap();
+    assert_eq!(c.rayleigh_fraction, 0.2);
 }
 
 /// The symmetry plane carries no shear: soil against it has no friction,
