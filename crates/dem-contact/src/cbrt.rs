@@ -8,8 +8,8 @@
 //! first guess (a few per cent off), two Halley steps (error cubed each),
 //! one Newton step to round off. Measured: 9 ns against 23 ns, and at most
 //! 1 ulp from `f64::cbrt` over 2 × 10⁶ arguments spread across the
-//! exponent range it handles; outside that range (|x| below 2⁻⁵¹¹ or
-//! above 2⁵¹², zero, subnormal, infinite, NaN) it calls `f64::cbrt`.
+//! exponent range it handles; outside that range (|x| below 2⁻⁵¹¹, at
+//! or above 2⁵¹³, zero, subnormal, infinite, NaN) it calls `f64::cbrt`.
 
 /// Cube root of `x` (within 1 ulp of `f64::cbrt`).
 #[inline]
