@@ -20,10 +20,11 @@ pub fn cbrt(x: f64) -> f64 {
         return x.cbrt();
     }
     const SIGN: u64 = 1 << 63;
-    let a = f64::from_bits(bits & !SIGN);
+    let abs_bits = bits & !SIGN;
+    let a = f64::from_bits(abs_bits);
     // Dividing the high word by three divides the exponent by three; the
     // offset re-biases it and centres the mantissa's error (musl's B1).
-    let high = ((bits & !SIGN) >> 32) as u32;
+    let high = (abs_bits >> 32) as u32;
     let mut y = f64::from_bits(((high / 3 + 715_094_163) as u64) << 32);
     for _ in 0..2 {
         let y3 = y * y * y;
