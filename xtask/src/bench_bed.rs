@@ -1,8 +1,16 @@
 //! `cargo xtask bench-bed`: the benchmark of `shared/bench/bed.md`, as JSON.
+//!
+//! By default it builds `dem-bench-bed` (release) and runs the bed there, a
+//! process holding only the engine, so that its peak RSS is the engine's
+//! and not the calibration tool's (`dem_engine::bench_bed` says why);
+//! `--in-process` runs it inside xtask instead, for comparison.
 
-use anyhow::Context;
+use std::path::PathBuf;
+use std::process::Command;
+
+use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
-use dem_engine::bench_bed::{run_bed, BedModel};
+use dem_engine::bench_bed::{run_bed_with, BedArgs, BedModel};
 
 /// Arguments of `bench-bed`.
 #[derive(Args)]
@@ -22,6 +30,10 @@ pub struct BenchBed {
     /// Timed steps.
     #[arg(long, default_value_t = 5_000)]
     steps: u64,
+    /// Run the bed inside this process instead of `dem-bench-bed` (the
+    /// same figures, but peak RSS then counts xtask's code too).
+    #[arg(long)]
+    in_process: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -30,26 +42,54 @@ enum Model {
     Jkr,
 }
 
-/// Peak resident set size from /proc (Linux), in bytes.
-fn peak_rss() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
+pub fn run(args: BenchBed) -> anyhow::Result<()> {
+    let bed = BedArgs {
+        n: args.n,
+        model: match args.model {
+            Model::Hertz => BedModel::Hertz,
+            Model::Jkr => BedModel::Jkr,
+        },
+        threads: args.threads,
+        settle: args.settle,
+        steps: args.steps,
+    };
+    if args.in_process {
+        let report = run_bed_with(&bed)?;
+        println!("{}", serde_json::to_string(&report)?);
+        return Ok(());
+    }
+    let exe = build_bench_binary()?;
+    let status = Command::new(&exe)
+        .args(bed.to_args())
+        .status()
+        .with_context(|| format!("running {}", exe.display()))?;
+    if !status.success() {
+        bail!("{} failed ({status})", exe.display());
+    }
+    Ok(())
 }
 
-pub fn run(args: BenchBed) -> anyhow::Result<()> {
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        pool = pool.num_threads(t);
+/// Builds `dem-bench-bed` with xtask's own profile (`cargo xtask` builds
+/// in release) and returns its path, beside xtask's binary.
+fn build_bench_binary() -> anyhow::Result<PathBuf> {
+    let me = std::env::current_exe().context("locating xtask's binary")?;
+    let dir = me.parent().context("xtask's binary has no folder")?;
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut build = Command::new(&cargo);
+    build.args(["build", "--quiet", "--package", "dem-engine", "--bin", "dem-bench-bed"]);
+    if dir.file_name().is_some_and(|d| d == "release") {
+        build.arg("--release");
     }
-    let pool = pool.build().context("building the thread pool")?;
-    let model = match args.model {
-        Model::Hertz => BedModel::Hertz,
-        Model::Jkr => BedModel::Jkr,
-    };
-    let mut report = pool.install(|| run_bed(args.n, model, args.settle, args.steps))?;
-    report.peak_rss_bytes = peak_rss();
-    println!("{}", serde_json::to_string(&report)?);
-    Ok(())
+    let status = build.status().context("running cargo build for dem-bench-bed")?;
+    if !status.success() {
+        bail!("building dem-bench-bed failed ({status})");
+    }
+    let exe = dir.join(format!("dem-bench-bed{}", std::env::consts::EXE_SUFFIX));
+    if !exe.is_file() {
+        bail!(
+            "built dem-bench-bed but found no {} (xtask and the benchmark must share a target folder)",
+            exe.display()
+        );
+    }
+    Ok(exe)
 }

@@ -1,5 +1,18 @@
 //! The bed benchmark of `shared/bench/bed.md`, shared by `cargo xtask
-//! bench-bed` and the criterion benches.
+//! bench-bed`, the `dem-bench-bed` binary it runs and the criterion
+//! benches.
+//!
+//! # Why a binary of its own
+//!
+//! `cargo xtask bench-bed` runs the bed in `dem-bench-bed`, a process that
+//! holds the engine and this driver only, as LAMMPS's figure is that of a
+//! process holding LAMMPS. Peak RSS counts every mapped page of code: the
+//! xtask process, which carries the whole calibration tool (plots, linear
+//! algebra, the command line), starts at 4.6 MB with an 8-particle bed
+//! against 3.0 MB for `dem-bench-bed` (measured), 25-30 bytes a particle of
+//! the 64 000 bed that are not the engine's. Both figures are in the
+//! report: [`BedReport::baseline_rss_bytes`] is the process's RSS before
+//! the bed is built, so the engine's own share is the difference.
 
 use std::time::Instant;
 
@@ -75,7 +88,7 @@ pub fn build_bed(n: usize, model: BedModel) -> Result<Simulation<HertzMindlinJkr
     Ok(sim)
 }
 
-/// The figures `bench-bed` prints (`peak_rss_bytes` is filled by the caller).
+/// The figures `bench-bed` prints.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BedReport {
     /// Particles.
@@ -94,8 +107,11 @@ pub struct BedReport {
     pub contacts_per_particle: f64,
     /// Kinetic energy at the end (J).
     pub kinetic_energy: f64,
-    /// Peak resident memory of the process (bytes), if known.
+    /// Peak resident memory of the process (bytes), if known (Linux).
     pub peak_rss_bytes: Option<u64>,
+    /// Resident memory of the process before the bed was built (bytes), if
+    /// known: code, libraries, the thread pool.
+    pub baseline_rss_bytes: Option<u64>,
     /// FNV-1a hash of every particle's position and velocity bits, in id order.
     pub state_hash: String,
     /// Neighbour-list rebuilds during the timed steps.
@@ -106,6 +122,7 @@ pub struct BedReport {
 
 /// Runs `settle` untimed steps then `steps` timed ones.
 pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<BedReport, EngineError> {
+    let baseline_rss_bytes = proc_status_bytes("VmRSS:");
     let mut sim = build_bed(n, model)?;
     sim.run(settle)?;
     let r0 = sim.rebuild_count();
@@ -122,11 +139,112 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         particle_steps_per_s: np as f64 * steps as f64 / seconds,
         contacts_per_particle: coordination_number(&sim),
         kinetic_energy: sim.particles().kinetic_energy(),
-        peak_rss_bytes: None,
+        peak_rss_bytes: proc_status_bytes("VmHWM:"),
+        baseline_rss_bytes,
         state_hash: format!("{:016x}", state_hash(&sim)),
         rebuilds: sim.rebuild_count() - r0,
         neighbor_pairs: sim.neighbors().pair_count(),
     })
+}
+
+/// A `kB` field of `/proc/self/status` (`VmHWM:` peak RSS, `VmRSS:` RSS
+/// now) in bytes; `None` off Linux.
+pub fn proc_status_bytes(field: &str) -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with(field))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// The options of `dem-bench-bed` (and of `cargo xtask bench-bed`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BedArgs {
+    /// Lattice sites per edge. Default: 20 (8 000 particles).
+    pub n: usize,
+    /// Contact law. Default: Hertz.
+    pub model: BedModel,
+    /// Threads; `None` for all cores. Default: `None`.
+    pub threads: Option<usize>,
+    /// Untimed settling steps. Default: 20 000.
+    pub settle: u64,
+    /// Timed steps. Default: 5 000.
+    pub steps: u64,
+}
+
+impl Default for BedArgs {
+    fn default() -> Self {
+        Self { n: 20, model: BedModel::Hertz, threads: None, settle: 20_000, steps: 5_000 }
+    }
+}
+
+impl BedArgs {
+    /// Parses `--n N --model hertz|jkr --threads T --settle S --steps K`
+    /// (each optional, `--opt value` or `--opt=value`); the error names the
+    /// option and the problem.
+    pub fn parse<I: IntoIterator<Item = String>>(args: I) -> Result<Self, String> {
+        let mut out = Self::default();
+        let mut it = args.into_iter();
+        while let Some(a) = it.next() {
+            let (name, inline) = match a.split_once('=') {
+                Some((n, v)) => (n.to_string(), Some(v.to_string())),
+                None => (a, None),
+            };
+            let mut value = || inline.clone().or_else(|| it.next()).ok_or(format!("{name}: missing value"));
+            fn number<T: std::str::FromStr>(name: &str, v: String) -> Result<T, String> {
+                v.parse().map_err(|_| format!("{name}: '{v}' is not a whole number"))
+            }
+            match name.as_str() {
+                "--n" => out.n = number(&name, value()?)?,
+                "--threads" => out.threads = Some(number(&name, value()?)?),
+                "--settle" => out.settle = number(&name, value()?)?,
+                "--steps" => out.steps = number(&name, value()?)?,
+                "--model" => {
+                    out.model = match value()?.as_str() {
+                        "hertz" => BedModel::Hertz,
+                        "jkr" => BedModel::Jkr,
+                        v => return Err(format!("--model: '{v}' is neither 'hertz' nor 'jkr'")),
+                    }
+                }
+                _ => {
+                    return Err(format!(
+                        "unknown option '{name}' (options: --n --model --threads --settle --steps)"
+                    ))
+                }
+            }
+        }
+        if out.n == 0 || out.steps == 0 || out.threads == Some(0) {
+            return Err("--n, --steps and --threads must be at least 1".into());
+        }
+        Ok(out)
+    }
+
+    /// The options as `parse` reads them.
+    pub fn to_args(&self) -> Vec<String> {
+        let model = match self.model {
+            BedModel::Hertz => "hertz",
+            BedModel::Jkr => "jkr",
+        };
+        let mut v = vec![
+            format!("--n={}", self.n),
+            format!("--model={model}"),
+            format!("--settle={}", self.settle),
+            format!("--steps={}", self.steps),
+        ];
+        if let Some(t) = self.threads {
+            v.push(format!("--threads={t}"));
+        }
+        v
+    }
+}
+
+/// Runs the bed as `args` say, in a thread pool of `args.threads`.
+pub fn run_bed_with(args: &BedArgs) -> Result<BedReport, EngineError> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        pool = pool.num_threads(t);
+    }
+    let pool = pool.build().map_err(|e| EngineError::config("threads", e.to_string()))?;
+    pool.install(|| run_bed(args.n, args.model, args.settle, args.steps))
 }
 
 /// FNV-1a over position and velocity bits, particles in id order.
