@@ -288,6 +288,7 @@ impl<L: ContactLaw> Simulation<L> {
         self.check_initial_overlaps()?;
         self.checked_ids = self.next_id;
         self.prepared = true;
+        self.reset_forces();
         self.compute_forces();
         Ok(())
     }
@@ -366,11 +367,18 @@ impl<L: ContactLaw> Simulation<L> {
         Ok(())
     }
 
-    fn compute_forces(&mut self) {
+    /// Sets every force to gravity's and every torque to zero (`step` does
+    /// it in its first pass instead, one parallel loop fewer).
+    fn reset_forces(&mut self) {
         let p = &mut self.particles;
         let g = self.config.gravity;
         p.force.par_iter_mut().zip(p.mass.par_iter()).for_each(|(f, m)| *f = g * *m);
         p.torque.par_iter_mut().for_each(|t| *t = Vec3::zeros());
+    }
+
+    /// Adds the pair and wall forces to forces already reset.
+    fn compute_forces(&mut self) {
+        let p = &mut self.particles;
         let shared = Shared {
             pos: &p.position,
             vel: &p.velocity,
@@ -417,7 +425,9 @@ impl<L: ContactLaw> Simulation<L> {
         let domain = self.config.domain;
         // First half kick and drift, fused with the per-step bookkeeping
         // (finiteness, leaving the domain, displacement since the last
-        // build): one pass over the particles instead of four.
+        // build) and with the reset of forces to gravity for this step's
+        // contact loops: one pass over the particles instead of six.
+        let g = self.config.gravity;
         let regions = &self.config.removal_regions;
         let reference = &self.neighbors.reference;
         let have_reference = reference.len() == p.len();
@@ -426,7 +436,7 @@ impl<L: ContactLaw> Simulation<L> {
             .par_chunks_mut(PASS_CHUNK)
             .zip(p.omega.par_chunks_mut(PASS_CHUNK))
             .zip(p.position.par_chunks_mut(PASS_CHUNK))
-            .zip(p.force.par_chunks(PASS_CHUNK).zip(p.torque.par_chunks(PASS_CHUNK)))
+            .zip(p.force.par_chunks_mut(PASS_CHUNK).zip(p.torque.par_chunks_mut(PASS_CHUNK)))
             .zip(p.mass.par_chunks(PASS_CHUNK).zip(p.radius.par_chunks(PASS_CHUNK)))
             .enumerate()
             .map(|(c, ((((v, w), x), (f, t)), (m, r)))| {
@@ -434,6 +444,8 @@ impl<L: ContactLaw> Simulation<L> {
                 for k in 0..v.len() {
                     v[k] += f[k] * (0.5 * dt / m[k]);
                     w[k] += t[k] * (0.5 * dt / (0.4 * m[k] * r[k] * r[k]));
+                    f[k] = g * m[k];
+                    t[k] = Vec3::zeros();
                     x[k] += v[k] * dt;
                     domain.wrap(&mut x[k]);
                     let i = c * PASS_CHUNK + k;
