@@ -22,8 +22,10 @@ use crate::parameter::Parameter;
 /// radius by Newton's method from the previous step's (last bits differ
 /// from the closed form's). r11: the settle detector counts translational
 /// kinetic energy only (grains spinning in place no longer delay the
-/// release and the end of the flow).
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r11");
+/// release and the end of the flow). r12: the constant-torque rolling law
+/// forms its torque with three divisions instead of six (the same torque
+/// up to rounding).
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r12");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

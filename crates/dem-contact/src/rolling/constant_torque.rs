@@ -21,25 +21,33 @@ pub const CAP_FRACTION: f64 = 0.125;
 /// (the regression test `two_rolling_contacts_do_not_chatter` in the engine).
 /// The price: below `8·μ_r·F_n·R·dt/I` the resistance is viscous, so a
 /// particle on a slope creeps instead of sticking, as model A does anyway.
+#[inline]
 pub(super) fn evaluate(ctx: &mut ContactContext<'_>) {
     let w_r = rolling_velocity(ctx);
-    let speed = w_r.norm();
+    let speed2 = w_r.norm_squared();
     let mu_f = ctx.pair.coefficients.rolling_friction * ctx.forces.friction_load.max(0.0);
-    if speed == 0.0 || mu_f == 0.0 {
+    if speed2 == 0.0 || mu_f == 0.0 {
         return;
     }
+    let speed = speed2.sqrt();
     let g = &ctx.geometry;
-    let dir = w_r / speed;
-    // Change of |ω_r| per unit torque magnitude per second.
-    let mut mobility = g.radius_i / g.inertia_i;
+    // Change of |ω_r| per unit torque magnitude per second: R/I summed over
+    // the particles (a wall does not turn).
     let wall = !g.radius_j.is_finite();
+    let mobility = if wall {
+        g.radius_i / g.inertia_i
+    } else {
+        // R_i/I_i + R_j/I_j over one division.
+        let (a, b) = (g.inertia_i * g.radius_j, g.inertia_j * g.radius_i);
+        (a + b) / (g.inertia_i * g.inertia_j)
+    };
+    // |τ|/|ω_r| per unit lever arm: μ_r·F_n/|ω_r|, or the cap's
+    // CAP_FRACTION/(mobility·dt) once that is smaller (one contact removes
+    // at most CAP_FRACTION of |ω_r| a step). The torque is
+    // −(that)·R_i·ω_r, so ω̂_r itself is never formed.
+    let per_speed = (mu_f / speed).min(CAP_FRACTION / (mobility * ctx.dt));
+    ctx.forces.torque_i -= w_r * (per_speed * g.radius_i);
     if !wall {
-        mobility += g.radius_j / g.inertia_j;
-    }
-    let cap = CAP_FRACTION * speed / (mu_f * mobility * ctx.dt);
-    let scale = mu_f * cap.min(1.0);
-    ctx.forces.torque_i -= dir * (scale * g.radius_i);
-    if !wall {
-        ctx.forces.torque_j += dir * (scale * g.radius_j);
+        ctx.forces.torque_j += w_r * (per_speed * g.radius_j);
     }
 }
