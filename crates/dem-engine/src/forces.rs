@@ -230,6 +230,20 @@ fn wall_chunk<L: ContactLaw>(
             cursor += 1;
         }
         let mine = &old[o0..cursor];
+        // Planes, in wall order: the listed ones, or all.
+        let listed = plane_list.map(|list| {
+            let lo = pcur;
+            while pcur < list.len() && list[pcur].0 as usize == i {
+                pcur += 1;
+            }
+            &list[lo..pcur]
+        });
+        let cands = cand.of(i);
+        if listed.is_some_and(<[_]>::is_empty) && cands.is_empty() {
+            // Near no wall (most particles): nothing to evaluate, and its
+            // old contacts, if any, are gone.
+            continue;
+        }
         let mut matched: u64 = 0;
         let x = s.pos[i];
         let r = s.radius[i];
@@ -279,14 +293,6 @@ fn wall_chunk<L: ContactLaw>(
             load.torque += (point - wn.reference).cross(&(-force)) + out.torque_j;
             new.push(WallEntry { particle: i as u32, wall: w as u16, key, hist: h });
         };
-        // Planes, in wall order: the listed ones, or all.
-        let listed = plane_list.map(|list| {
-            let lo = pcur;
-            while pcur < list.len() && list[pcur].0 as usize == i {
-                pcur += 1;
-            }
-            &list[lo..pcur]
-        });
         for k in 0..listed.map_or(walls.len(), <[_]>::len) {
             let w = listed.map_or(k, |l| l[k].1 as usize);
             let wn = &walls[w];
@@ -302,7 +308,6 @@ fn wall_chunk<L: ContactLaw>(
             }
         }
         // Meshes, one wall at a time (candidates are sorted by wall).
-        let cands = cand.of(i);
         let mut c0 = 0;
         while c0 < cands.len() {
             let w = cands[c0].0 as usize;
