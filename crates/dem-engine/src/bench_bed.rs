@@ -8,9 +8,10 @@
 //! holds the engine and this driver only, as LAMMPS's figure is that of a
 //! process holding LAMMPS. Peak RSS counts every mapped page of code: the
 //! xtask process, which carries the whole calibration tool (plots, linear
-//! algebra, the command line), starts at 4.6 MB with an 8-particle bed
-//! against 3.0 MB for `dem-bench-bed` (measured), 25-30 bytes a particle of
-//! the 64 000 bed that are not the engine's. Both figures are in the
+//! algebra, the command line), peaks at 4.6-4.9 MB with an 8-particle bed
+//! against 3.0-3.3 MB for `dem-bench-bed` (1-2 threads, measured): on the
+//! 64 000 bed, 29 bytes a particle that are not the engine's (404.9 against
+//! 375.7, Hertz, 2 threads). Both figures are in the
 //! report: [`BedReport::baseline_rss_bytes`] is the process's RSS before
 //! the bed is built, so the engine's own share is the difference.
 
