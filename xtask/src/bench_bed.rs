@@ -16,7 +16,7 @@ use dem_engine::bench_bed::{run_bed_with, BedArgs, BedModel};
 #[derive(Args)]
 pub struct BenchBed {
     /// Lattice sites per edge: 20 gives 8 000 particles, 40 gives 64 000.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = BedArgs::default().n)]
     n: usize,
     /// Contact law.
     #[arg(long, value_enum, default_value_t = Model::Hertz)]
@@ -25,10 +25,10 @@ pub struct BenchBed {
     #[arg(long)]
     threads: Option<usize>,
     /// Untimed settling steps.
-    #[arg(long, default_value_t = 20_000)]
+    #[arg(long, default_value_t = BedArgs::default().settle)]
     settle: u64,
     /// Timed steps.
-    #[arg(long, default_value_t = 5_000)]
+    #[arg(long, default_value_t = BedArgs::default().steps)]
     steps: u64,
     /// Run the bed inside this process instead of `dem-bench-bed` (the
     /// same figures, but peak RSS then counts xtask's code too).
