@@ -9,11 +9,11 @@
 //! process holding LAMMPS. Peak RSS counts every mapped page of code: the
 //! xtask process, which carries the whole calibration tool (plots, linear
 //! algebra, the command line), peaks at 4.6-4.9 MB with an 8-particle bed
-//! against 3.0-3.3 MB for `dem-bench-bed` (1-2 threads, measured): on the
-//! 64 000 bed, 29 bytes a particle that are not the engine's (404.9 against
-//! 375.7, Hertz, 2 threads). Both figures are in the
-//! report: [`BedReport::baseline_rss_bytes`] is the process's RSS before
-//! the bed is built, so the engine's own share is the difference.
+//! against 3.0-3.3 MB for `dem-bench-bed` (1-2 threads, measured), a
+//! difference of 1.6 MB, 25 bytes a particle of the 64 000 bed that are not
+//! the engine's. The report gives [`BedReport::baseline_rss_bytes`] beside
+//! the peak: the process's RSS before the bed is built, so that the bed's
+//! own share is the difference.
 
 use std::time::Instant;
 
