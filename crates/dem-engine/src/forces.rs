@@ -27,7 +27,10 @@ use crate::walls::{closest_point_on_triangle, Feature, Wall, WallLoad, WallShape
 /// Read-only inputs of the contact loops.
 pub(crate) struct Shared<'a> {
     pub pos: &'a [Vec3],
+    /// Velocities (read by the pair loop; the wall pass reads its own,
+    /// see [`wall_forces`]).
     pub vel: &'a [Vec3],
+    /// Angular velocities (as `vel`).
     pub omega: &'a [Vec3],
     pub radius: &'a [f64],
     pub mass: &'a [f64],
@@ -153,8 +156,27 @@ pub(crate) struct WallNow<'a> {
     pub reference: Vec3,
 }
 
-/// Evaluates the particle-wall contacts, adding forces to particles and
-/// returning the load on each wall.
+/// The velocities and angular velocities that the wall pass reads, and
+/// that it kicks by half a step once a chunk's forces are complete (the
+/// velocity Verlet's second half kick, fused into the wall loop: one
+/// parallel loop a step fewer). The kick is `v += f·(½dt/m)`, `ω += τ·(½dt/I)`
+/// with `I = 0.4·m·r²`, evaluated exactly as a separate loop would, so the
+/// fusion changes no bit.
+pub(crate) struct Motion<'a> {
+    pub vel: &'a mut [Vec3],
+    pub omega: &'a mut [Vec3],
+    /// Kick by half of `dt` after the forces (false: forces only).
+    pub kick: bool,
+}
+
+/// Evaluates the particle-wall contacts, adding forces to particles, and
+/// with `motion.kick` applies the second half kick to each chunk once its
+/// forces are complete (pair forces must be in `force` and `torque`
+/// already). Returns the load on each wall and whether some kicked
+/// velocity is not finite.
+///
+/// `s.vel` and `s.omega` are not read (they may be empty): a chunk reads
+/// its own particles' velocities from `motion`, the slices it then kicks.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wall_forces<L: ContactLaw>(
     law: &L,
@@ -165,34 +187,58 @@ pub(crate) fn wall_forces<L: ContactLaw>(
     hist: &mut WallContacts,
     force: &mut [Vec3],
     torque: &mut [Vec3],
-) -> Vec<WallLoad> {
+    motion: Motion<'_>,
+) -> (Vec<WallLoad>, bool) {
     let n = force.len();
     hist.fit(n);
-    if walls.is_empty() || n == 0 {
-        return vec![WallLoad::default(); walls.len()];
+    if n == 0 {
+        return (vec![WallLoad::default(); walls.len()], false);
     }
     let planes = PlaneLists { lists: planes, valid: planes.valid_for(walls.len(), |w| walls[w].wall, n) };
-    let partial: Vec<Vec<WallLoad>> = hist
+    let half_dt = 0.5 * s.dt;
+    let partial: Vec<(Vec<WallLoad>, bool)> = hist
         .chunks
         .par_iter_mut()
         .zip(force.par_chunks_mut(WALL_CHUNK))
         .zip(torque.par_chunks_mut(WALL_CHUNK))
+        .zip(motion.vel.par_chunks_mut(WALL_CHUNK))
+        .zip(motion.omega.par_chunks_mut(WALL_CHUNK))
         .enumerate()
-        .map(|(c, ((old, f), t))| {
+        .map(|(c, ((((old, f), t), v), w))| {
+            let base = c * WALL_CHUNK;
             let mut loads = vec![WallLoad::default(); walls.len()];
-            let new = wall_chunk(law, s, walls, cand, &planes, c * WALL_CHUNK, old, f, t, &mut loads);
-            *old = new;
-            loads
+            if !walls.is_empty() {
+                let new = wall_chunk(law, s, walls, cand, &planes, base, old, (v, w), f, t, &mut loads);
+                *old = new;
+            }
+            let mut bad = false;
+            if motion.kick {
+                let (m, r) = (&s.mass[base..base + v.len()], &s.radius[base..base + v.len()]);
+                for k in 0..v.len() {
+                    v[k] += f[k] * (half_dt / m[k]);
+                    w[k] += t[k] * (half_dt / (0.4 * m[k] * r[k] * r[k]));
+                    bad |= !(finite(&v[k]) && finite(&w[k]));
+                }
+            }
+            (loads, bad)
         })
         .collect();
     let mut total = vec![WallLoad::default(); walls.len()];
-    for p in partial {
+    let mut any_bad = false;
+    for (p, bad) in partial {
+        any_bad |= bad;
         for (t, l) in total.iter_mut().zip(p) {
             t.force += l.force;
             t.torque += l.torque;
         }
     }
-    total
+    (total, any_bad)
+}
+
+/// Whether every component is finite.
+#[inline]
+pub(crate) fn finite(v: &Vec3) -> bool {
+    v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
 }
 
 /// The plane candidate lists and whether they hold this step.
@@ -210,6 +256,7 @@ fn wall_chunk<L: ContactLaw>(
     planes: &PlaneLists<'_>,
     base: usize,
     old: &[WallEntry],
+    (vel, omega): (&[Vec3], &[Vec3]),
     f: &mut [Vec3],
     t: &mut [Vec3],
     loads: &mut [WallLoad],
@@ -277,9 +324,9 @@ fn wall_chunk<L: ContactLaw>(
                 }
             }
             let a = r - 0.5 * delta;
-            let v_rel = s.vel[i] - (s.omega[i] * a).cross(&n) - wn.velocity;
+            let v_rel = vel[li] - (omega[li] * a).cross(&n) - wn.velocity;
             let g = ContactGeometry::new(delta, n, r, f64::INFINITY, s.mass[i], f64::INFINITY);
-            let k = ContactKinematics { v_rel, omega_rel: s.omega[i] };
+            let k = ContactKinematics { v_rel, omega_rel: omega[li] };
             let out = evaluate(law, s.matrix.get(mi, wn.wall.material), g, k, s.dt, &mut h);
             if !out.interacting {
                 return;

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::config::SimConfig;
 use crate::error::EngineError;
-use crate::forces::{pair_forces, wall_forces, Shared, WallNow};
+use crate::forces::{finite, pair_forces, wall_forces, Motion, Shared, WallNow};
 use crate::grid::Grid;
 use crate::materials::{MaterialTable, PairMatrix};
 use crate::neighbor::{BuildInput, NeighborList};
@@ -16,11 +16,6 @@ use crate::walls::{Wall, WallLoad};
 /// Particles per chunk of the integrator's passes (fixed: results never
 /// depend on it, but it bounds the work per task).
 const PASS_CHUNK: usize = 2048;
-
-#[inline]
-fn finite(v: &Vec3) -> bool {
-    v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
-}
 
 /// What the fused drift pass found.
 #[derive(Default, Clone, Copy)]
@@ -378,8 +373,15 @@ impl<L: ContactLaw> Simulation<L> {
 
     /// Adds the pair and wall forces to forces already reset.
     fn compute_forces(&mut self) {
+        self.forces_then_kick(false);
+    }
+
+    /// Adds the pair and wall forces to forces already reset; with `kick`,
+    /// the wall pass then applies the second half kick chunk by chunk.
+    /// Returns whether a kicked velocity is not finite.
+    fn forces_then_kick(&mut self, kick: bool) -> bool {
         let p = &mut self.particles;
-        let shared = Shared {
+        let pairs = Shared {
             pos: &p.position,
             vel: &p.velocity,
             omega: &p.omega,
@@ -390,7 +392,7 @@ impl<L: ContactLaw> Simulation<L> {
             domain: &self.config.domain,
             dt: self.dt,
         };
-        pair_forces(&self.law, &shared, &mut self.neighbors, &mut p.force, &mut p.torque);
+        pair_forces(&self.law, &pairs, &mut self.neighbors, &mut p.force, &mut p.torque);
         let t = self.time;
         let walls: Vec<WallNow<'_>> = self
             .walls
@@ -403,7 +405,20 @@ impl<L: ContactLaw> Simulation<L> {
                 reference: w.reference_point(t),
             })
             .collect();
-        self.wall_loads = wall_forces(
+        // The wall pass reads the velocities it kicks from `Motion`.
+        let shared = Shared {
+            pos: &p.position,
+            vel: &[],
+            omega: &[],
+            radius: &p.radius,
+            mass: &p.mass,
+            material: &p.material,
+            matrix: &self.matrix,
+            domain: &self.config.domain,
+            dt: self.dt,
+        };
+        let motion = Motion { vel: &mut p.velocity, omega: &mut p.omega, kick };
+        let (loads, bad) = wall_forces(
             &self.law,
             &shared,
             &walls,
@@ -412,7 +427,10 @@ impl<L: ContactLaw> Simulation<L> {
             &mut self.wall_hist,
             &mut p.force,
             &mut p.torque,
+            motion,
         );
+        self.wall_loads = loads;
+        bad
     }
 
     /// Advances one time step (velocity Verlet).
@@ -495,27 +513,9 @@ impl<L: ContactLaw> Simulation<L> {
             self.dirty = false;
             self.rebuild(false, None)?;
         }
-        self.compute_forces();
-
-        // Second half kick, with a finiteness check.
-        let p = &mut self.particles;
-        let bad = p
-            .velocity
-            .par_chunks_mut(PASS_CHUNK)
-            .zip(p.omega.par_chunks_mut(PASS_CHUNK))
-            .zip(p.force.par_chunks(PASS_CHUNK).zip(p.torque.par_chunks(PASS_CHUNK)))
-            .zip(p.mass.par_chunks(PASS_CHUNK).zip(p.radius.par_chunks(PASS_CHUNK)))
-            .map(|(((v, w), (f, t)), (m, r))| {
-                let mut ok = true;
-                for k in 0..v.len() {
-                    v[k] += f[k] * (0.5 * dt / m[k]);
-                    w[k] += t[k] * (0.5 * dt / (0.4 * m[k] * r[k] * r[k]));
-                    ok &= finite(&v[k]) && finite(&w[k]);
-                }
-                !ok
-            })
-            .reduce(|| false, |a, b| a || b);
-        if bad {
+        // Pair and wall forces, then the second half kick (fused into the
+        // wall pass), with a finiteness check.
+        if self.forces_then_kick(true) {
             return self.check_finite();
         }
         Ok(())
