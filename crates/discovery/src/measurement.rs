@@ -59,6 +59,13 @@ pub struct Conditions {
     /// used by the closed-form surrogate's wall term).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub box_width_mm: Option<f64>,
+    /// Collapse: simulate a box `box_width_mm` wide with real side walls
+    /// (the model's soil-wall contact) instead of the fidelity preset's
+    /// slice (applied; needs `box_width_mm`). The particle count is the
+    /// preset's scaled by the width, so the fill height stays the same.
+    /// Default false: the preset (a periodic slice at `quick` and `test`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub side_walls: bool,
     /// Soil moisture content (% by mass; recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub moisture_percent: Option<f64>,
@@ -334,6 +341,14 @@ impl Conditions {
         only("opener_speed", self.opener_speed.is_some(), ScenarioKind::Furrow)?;
         only("furrow_depth_mm", self.furrow_depth_mm.is_some(), ScenarioKind::Furrow)?;
         only("box_width_mm", self.box_width_mm.is_some(), ScenarioKind::Collapse)?;
+        only("side_walls", self.side_walls, ScenarioKind::Collapse)?;
+        if self.side_walls && self.box_width_mm.is_none() {
+            return invalid(
+                file,
+                format!("{at} / conditions / side_walls"),
+                "needs box_width_mm (the width of the walled box)",
+            );
+        }
         if let Some(s) = &self.normal_stresses_kpa {
             if s.is_empty() || s.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
                 return invalid(

@@ -81,7 +81,17 @@ impl Engine<'_> {
     /// experiment's applied conditions.
     pub fn scenario(&self, e: &Experiment) -> Scenario {
         match e.scenario {
-            ScenarioKind::Collapse => Scenario::Collapse(CollapseConfig::preset(self.fidelity)),
+            ScenarioKind::Collapse => {
+                let mut c = CollapseConfig::preset(self.fidelity);
+                if let (true, Some(w)) = (e.conditions.side_walls, e.conditions.box_width_mm) {
+                    let width = w * 1e-3;
+                    c.particles = (c.particles as f64 * width / c.box_width).round() as usize;
+                    c.box_width = width;
+                    c.periodic_width = false;
+                    c.mirror_far_side = false;
+                }
+                Scenario::Collapse(c)
+            }
             ScenarioKind::Shear => {
                 let mut c = ShearConfig::preset(self.fidelity);
                 if let Some(s) = &e.conditions.normal_stresses_kpa {

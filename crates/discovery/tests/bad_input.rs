@@ -94,6 +94,48 @@ fn profile_and_condition_errors_name_the_field() {
         "experiments": [{ "name": "heap", "scenario": "collapse", "colour": "red", "observables": [] }]
     }));
     assert!(e.contains("colour"), "unknown fields are named: {e}");
+    let e = load_err(serde_json::json!({
+        "description": "t",
+        "experiments": [{ "name": "heap", "scenario": "collapse", "conditions": { "side_walls": true },
+            "observables": [{ "name": "angle_of_repose", "unit": "deg", "value": 50, "uncertainty": 1 }] }]
+    }));
+    assert!(e.contains("\"heap\" / conditions / side_walls") && e.contains("needs box_width_mm"), "{e}");
+}
+
+#[test]
+fn side_walls_make_the_engine_simulate_the_walled_box() {
+    // Without `side_walls` the engine runs the preset's periodic slice
+    // whatever box width is recorded; with it, a box of that width with
+    // real side walls and the preset's particle count scaled by the width.
+    let set = |walls: bool| -> MeasurementSet {
+        let v = serde_json::json!({
+            "description": "t",
+            "experiments": [{ "name": "heap", "scenario": "collapse",
+                "conditions": { "box_width_mm": 50, "side_walls": walls },
+                "observables": [{ "name": "angle_of_repose", "unit": "deg", "value": 40, "uncertainty": 1 }] }]
+        });
+        let dir = tempfile::tempdir().unwrap();
+        MeasurementSet::load(&write(dir.path(), "meas.json", v)).unwrap()
+    };
+    let reg = Registry::new();
+    let dir = tempfile::tempdir().unwrap();
+    let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
+    let runner = calibration::Runner::new(cache, 1, &calibration::Silent, None).unwrap();
+    let engine = Engine { runner: &runner, fidelity: scenarios::Fidelity::Test, registry: &reg };
+    let preset = scenarios::CollapseConfig::preset(scenarios::Fidelity::Test);
+    let collapse = |s: &MeasurementSet| match engine.scenario(&s.experiments[0]) {
+        calibration::Scenario::Collapse(c) => c,
+        other => panic!("expected a collapse, got {other:?}"),
+    };
+    let slice = collapse(&set(false));
+    assert!(slice.periodic_width);
+    assert_eq!((slice.box_width, slice.particles), (preset.box_width, preset.particles));
+    let walled = collapse(&set(true));
+    assert!(!walled.periodic_width && !walled.mirror_far_side);
+    assert_eq!(walled.box_width, 0.05);
+    let scaled = (preset.particles as f64 * 0.05 / preset.box_width).round() as usize;
+    assert_eq!(walled.particles, scaled);
+    assert!(walled.validate().is_ok());
 }
 
 #[test]
