@@ -16,6 +16,8 @@
 
 use dem_contact::{evaluate, ContactGeometry, ContactHistory, ContactKinematics, ContactLaw, Vec3};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 use crate::domain::Domain;
 use crate::materials::PairMatrix;
@@ -88,12 +90,15 @@ fn pair_kernel<L: ContactLaw, H: HistorySlot>(
 }
 
 /// Adds all pair forces and torques into `force` and `torque`.
+/// `contacts[k]` holds block k's interacting pairs of the previous call
+/// (the schedule's estimate of its work) and is updated with this call's.
 pub(crate) fn pair_forces<L: ContactLaw>(
     law: &L,
     s: &Shared<'_>,
     nl: &mut NeighborList,
     force: &mut [Vec3],
     torque: &mut [Vec3],
+    contacts: &mut Vec<u32>,
 ) {
     let n = force.len();
     if n == 0 {
@@ -101,9 +106,10 @@ pub(crate) fn pair_forces<L: ContactLaw>(
     }
     let b = nl.block;
     debug_assert_eq!(nl.blocks.len(), n.div_ceil(b));
-    let run_block = |k: usize, blk: &mut BlockRows, f: &mut [Vec3], t: &mut [Vec3]| {
+    let run_block = |k: usize, blk: &mut BlockRows, f: &mut [Vec3], t: &mut [Vec3]| -> u32 {
         let base = k * b;
         let rows = blk.start.len() - 1;
+        let mut touching = 0u32;
         for r in 0..rows {
             let i = base + r;
             for e in blk.start[r] as usize..blk.start[r + 1] as usize {
@@ -113,28 +119,46 @@ pub(crate) fn pair_forces<L: ContactLaw>(
                     f[j - base] -= o.f;
                     t[r] += o.ti;
                     t[j - base] += o.tj;
+                    touching += 1;
                 }
             }
         }
+        touching
     };
+    contacts.resize(nl.blocks.len(), 0);
+    let weight =
+        |k: usize, rows: &BlockRows| rows.offset.len() as u64 + CONTACT_WEIGHT * u64::from(contacts[k]);
     // Even blocks, then odd ones: block k writes into blocks k and k + 1.
-    nl.blocks
-        .par_chunks_mut(2)
-        .zip(force.par_chunks_mut(2 * b))
-        .zip(torque.par_chunks_mut(2 * b))
+    let even: Vec<BlockTask<'_>> = nl
+        .blocks
+        .chunks_mut(2)
+        .zip(force.chunks_mut(2 * b))
+        .zip(torque.chunks_mut(2 * b))
         .enumerate()
-        .for_each(|(m, ((blk, f), t))| run_block(2 * m, &mut blk[0], f, t));
+        .map(|(m, ((blk, f), t))| {
+            let w = weight(2 * m, &blk[0]);
+            BlockTask { k: 2 * m, weight: w, rows: &mut blk[0], force: f, torque: t }
+        })
+        .collect();
+    let mut counted = run_phase(even, &run_block);
     if n > b {
-        nl.blocks
-            .par_chunks_mut(2)
-            .zip(force[b..].par_chunks_mut(2 * b))
-            .zip(torque[b..].par_chunks_mut(2 * b))
+        let odd: Vec<BlockTask<'_>> = nl
+            .blocks
+            .chunks_mut(2)
+            .zip(force[b..].chunks_mut(2 * b))
+            .zip(torque[b..].chunks_mut(2 * b))
             .enumerate()
-            .for_each(|(m, ((blk, f), t))| {
-                if let Some(odd) = blk.get_mut(1) {
-                    run_block(2 * m + 1, odd, f, t)
-                }
-            });
+            .filter_map(|(m, ((blk, f), t))| {
+                blk.get_mut(1).map(|rows| {
+                    let w = weight(2 * m + 1, rows);
+                    BlockTask { k: 2 * m + 1, weight: w, rows, force: f, torque: t }
+                })
+            })
+            .collect();
+        counted.extend(run_phase(odd, &run_block));
+    }
+    for (k, c) in counted {
+        contacts[k] = c;
     }
     for fp in nl.far.iter_mut() {
         let (i, j) = (fp.i as usize, fp.j as usize);
@@ -145,6 +169,63 @@ pub(crate) fn pair_forces<L: ContactLaw>(
             torque[j] += o.tj;
         }
     }
+}
+
+/// How many neighbour entries a contact is worth in the schedule's
+/// estimate of a block's work (a contact is evaluated by the law; a
+/// neighbour out of reach costs a distance check): 8.
+const CONTACT_WEIGHT: u64 = 8;
+
+/// One task of a pair-loop phase: block `k`'s rows and the force and torque
+/// windows it writes (its own block and the next).
+struct BlockTask<'a> {
+    k: usize,
+    /// Estimated work: entries plus [`CONTACT_WEIGHT`] per contact of the
+    /// previous step.
+    weight: u64,
+    rows: &'a mut BlockRows,
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+}
+
+/// Runs the tasks of one phase (they write disjoint particles) on the
+/// pool's threads and returns each block's contact count. Each thread
+/// takes the next task from one queue, heaviest first (longest processing
+/// time first). Blocks differ in work: the 8 000 bed's bottom block held
+/// 1.8 times the contacts of its top one, while the neighbour entries were
+/// within 4 % of each other, and splitting each phase in fixed halves left
+/// one of two threads idle for a fifth of the pair loop. Which thread runs
+/// a block changes nothing it computes: results stay bitwise the same for
+/// any thread count.
+fn run_phase<F>(mut tasks: Vec<BlockTask<'_>>, run: &F) -> Vec<(usize, u32)>
+where
+    F: Fn(usize, &mut BlockRows, &mut [Vec3], &mut [Vec3]) -> u32 + Sync,
+{
+    let workers = rayon::current_num_threads().min(tasks.len());
+    if workers <= 1 {
+        return tasks.into_iter().map(|t| (t.k, run(t.k, t.rows, t.force, t.torque))).collect();
+    }
+    // Heaviest first; ties in block order.
+    tasks.sort_by_key(|t| std::cmp::Reverse(t.weight));
+    let queue: Vec<Mutex<Option<BlockTask<'_>>>> = tasks.into_iter().map(|t| Mutex::new(Some(t))).collect();
+    let done = Mutex::new(Vec::with_capacity(queue.len()));
+    let next = AtomicUsize::new(0);
+    rayon::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|_| loop {
+                let q = next.fetch_add(1, Ordering::Relaxed);
+                let Some(slot) = queue.get(q) else { break };
+                let task = slot.lock().ok().and_then(|mut g| g.take());
+                if let Some(t) = task {
+                    let c = run(t.k, t.rows, t.force, t.torque);
+                    if let Ok(mut d) = done.lock() {
+                        d.push((t.k, c));
+                    }
+                }
+            });
+        }
+    });
+    done.into_inner().unwrap_or_default()
 }
 
 /// A wall's state at this step.

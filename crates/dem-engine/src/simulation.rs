@@ -61,6 +61,10 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     pub(crate) plane_cand: PlaneCandidates,
     pub(crate) wall_disp_at_build: Vec<Vec3>,
     pub(crate) wall_loads: Vec<WallLoad>,
+    /// Contacts of each pair-loop block at the last force evaluation: the
+    /// parallel schedule's estimate of each block's work (not state: a
+    /// restored run starts from zeros and computes the same bits).
+    pub(crate) block_contacts: Vec<u32>,
     pub(crate) rebuilds: u64,
     pub(crate) removed: u64,
     pub(crate) prepared: bool,
@@ -102,6 +106,7 @@ impl<L: ContactLaw> Simulation<L> {
             plane_cand: PlaneCandidates::default(),
             wall_disp_at_build: Vec::new(),
             wall_loads: Vec::new(),
+            block_contacts: Vec::new(),
             rebuilds: 0,
             removed: 0,
             prepared: false,
@@ -392,7 +397,14 @@ impl<L: ContactLaw> Simulation<L> {
             domain: &self.config.domain,
             dt: self.dt,
         };
-        pair_forces(&self.law, &pairs, &mut self.neighbors, &mut p.force, &mut p.torque);
+        pair_forces(
+            &self.law,
+            &pairs,
+            &mut self.neighbors,
+            &mut p.force,
+            &mut p.torque,
+            &mut self.block_contacts,
+        );
         let t = self.time;
         let walls: Vec<WallNow<'_>> = self
             .walls
