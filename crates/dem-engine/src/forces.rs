@@ -191,12 +191,13 @@ struct BlockTask<'a> {
 /// Runs the tasks of one phase (they write disjoint particles) on the
 /// pool's threads and returns each block's contact count. Each thread
 /// takes the next task from one queue, heaviest first (longest processing
-/// time first). Blocks differ in work: the 8 000 bed's bottom block held
-/// 1.8 times the contacts of its top one, while the neighbour entries were
-/// within 4 % of each other, and splitting each phase in fixed halves left
-/// one of two threads idle for a fifth of the pair loop. Which thread runs
-/// a block changes nothing it computes: results stay bitwise the same for
-/// any thread count.
+/// time first). Blocks differ in work: on the 8 000 bed the bottom block
+/// took 1.8 times as long as the top full one while their neighbour
+/// entries were within 4 % of each other, and with each phase split in
+/// fixed halves the two threads were busy 84-86 % of the pair loop's time
+/// (traced; 87-89 % with this schedule). Which thread runs a block changes
+/// nothing it computes: results stay bitwise the same for any thread
+/// count.
 fn run_phase<F>(mut tasks: Vec<BlockTask<'_>>, run: &F) -> Vec<(usize, u32)>
 where
     F: Fn(usize, &mut BlockRows, &mut [Vec3], &mut [Vec3]) -> u32 + Sync,
