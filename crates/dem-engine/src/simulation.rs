@@ -386,10 +386,12 @@ impl<L: ContactLaw> Simulation<L> {
     /// Returns whether a kicked velocity is not finite.
     fn forces_then_kick(&mut self, kick: bool) -> bool {
         let p = &mut self.particles;
-        let pairs = Shared {
+        // The wall pass reads the velocities it kicks from `Motion`, so its
+        // inputs carry none; the pair loop's borrow them for itself only.
+        let shared = Shared {
             pos: &p.position,
-            vel: &p.velocity,
-            omega: &p.omega,
+            vel: &[],
+            omega: &[],
             radius: &p.radius,
             mass: &p.mass,
             material: &p.material,
@@ -397,6 +399,7 @@ impl<L: ContactLaw> Simulation<L> {
             domain: &self.config.domain,
             dt: self.dt,
         };
+        let pairs = Shared { vel: &p.velocity, omega: &p.omega, ..shared };
         pair_forces(
             &self.law,
             &pairs,
@@ -417,18 +420,6 @@ impl<L: ContactLaw> Simulation<L> {
                 reference: w.reference_point(t),
             })
             .collect();
-        // The wall pass reads the velocities it kicks from `Motion`.
-        let shared = Shared {
-            pos: &p.position,
-            vel: &[],
-            omega: &[],
-            radius: &p.radius,
-            mass: &p.mass,
-            material: &p.material,
-            matrix: &self.matrix,
-            domain: &self.config.domain,
-            dt: self.dt,
-        };
         let motion = Motion { vel: &mut p.velocity, omega: &mut p.omega, kick };
         let (loads, bad) = wall_forces(
             &self.law,
