@@ -172,10 +172,10 @@ impl<'a> Runner<'a> {
 impl Runner<'_> {
     /// Computes `specs[i]` for every `i` in `which`, longest first (by
     /// [`RunSpec::cost_hint`]): `jobs` workers take the next run from one
-    /// queue, so the batch does not end waiting for a long run that
-    /// started last. A worker with nothing left helps the runs still going
-    /// (their parallel loops run in the same pool). Results in the order
-    /// of `which`.
+    /// queue ([`dem_engine::parallel::run_queue`]), so the batch does not
+    /// end waiting for a long run that started last. A worker with nothing
+    /// left helps the runs still going (their parallel loops run in the
+    /// same pool). Results in the order of `which`.
     fn compute(
         &self,
         specs: &[RunSpec],
@@ -183,39 +183,18 @@ impl Runner<'_> {
         execute: &(dyn Fn(&RunSpec) -> Result<Observables, CalibError> + Sync),
     ) -> Vec<Result<Observables, CalibError>> {
         let order = longest_first(which.iter().map(|&i| specs[i].cost_hint()));
-        let next = AtomicUsize::new(0);
-        let slots: Vec<Mutex<Option<Result<Observables, CalibError>>>> =
-            which.iter().map(|_| Mutex::new(None)).collect();
-        let workers = self.pool.current_num_threads().min(which.len());
+        let workers = self.pool.current_num_threads();
         self.pool.install(|| {
-            rayon::scope(|s| {
-                for _ in 0..workers {
-                    s.spawn(|_| loop {
-                        let k = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(&a) = order.get(k) else { break };
-                        let spec = &specs[which[a]];
-                        let result = execute(spec).and_then(|obs| {
-                            self.cache.put(spec, &obs)?;
-                            self.computed.fetch_add(1, Ordering::Relaxed);
-                            self.progress.run_finished(false);
-                            Ok(obs)
-                        });
-                        if let Ok(mut slot) = slots[a].lock() {
-                            *slot = Some(result);
-                        }
-                    });
-                }
+            dem_engine::parallel::run_queue(which.to_vec(), &order, workers, |i| {
+                let spec = &specs[i];
+                execute(spec).and_then(|obs| {
+                    self.cache.put(spec, &obs)?;
+                    self.computed.fetch_add(1, Ordering::Relaxed);
+                    self.progress.run_finished(false);
+                    Ok(obs)
+                })
             })
-        });
-        slots
-            .into_iter()
-            .map(|m| {
-                m.into_inner()
-                    .ok()
-                    .flatten()
-                    .unwrap_or_else(|| Err(CalibError::Stuck("a run's worker panicked".into())))
-            })
-            .collect()
+        })
     }
 }
 

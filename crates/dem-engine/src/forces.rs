@@ -16,8 +16,6 @@
 
 use dem_contact::{evaluate, ContactGeometry, ContactHistory, ContactKinematics, ContactLaw, Vec3};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use crate::domain::Domain;
 use crate::materials::PairMatrix;
@@ -189,44 +187,24 @@ struct BlockTask<'a> {
 }
 
 /// Runs the tasks of one phase (they write disjoint particles) on the
-/// pool's threads and returns each block's contact count. Each thread
-/// takes the next task from one queue, heaviest first (longest processing
-/// time first). Blocks differ in work: on the 8 000 bed the bottom block
-/// took 1.8 times as long as the top full one while their neighbour
-/// entries were within 4 % of each other, and with each phase split in
-/// fixed halves the two threads were busy 84-86 % of the pair loop's time
-/// (traced; 87-89 % with this schedule). Which thread runs a block changes
-/// nothing it computes: results stay bitwise the same for any thread
-/// count.
-fn run_phase<F>(mut tasks: Vec<BlockTask<'_>>, run: &F) -> Vec<(usize, u32)>
+/// pool's threads and returns each block's contact count. The threads take
+/// the tasks from one queue ([`crate::parallel::run_queue`]), heaviest
+/// first (longest processing time first). Blocks differ in work: on the
+/// 8 000 bed the bottom block took 1.8 times as long as the top full one
+/// while their neighbour entries were within 4 % of each other, and with
+/// each phase split in fixed halves the two threads were busy 84-86 % of
+/// the pair loop's time (traced; 87-89 % with this schedule). Which thread
+/// runs a block changes nothing it computes: results stay bitwise the same
+/// for any thread count.
+fn run_phase<F>(tasks: Vec<BlockTask<'_>>, run: &F) -> Vec<(usize, u32)>
 where
     F: Fn(usize, &mut BlockRows, &mut [Vec3], &mut [Vec3]) -> u32 + Sync,
 {
-    let workers = rayon::current_num_threads().min(tasks.len());
-    if workers <= 1 {
-        return tasks.into_iter().map(|t| (t.k, run(t.k, t.rows, t.force, t.torque))).collect();
-    }
     // Heaviest first; ties in block order.
-    tasks.sort_by_key(|t| std::cmp::Reverse(t.weight));
-    let queue: Vec<Mutex<Option<BlockTask<'_>>>> = tasks.into_iter().map(|t| Mutex::new(Some(t))).collect();
-    let done = Mutex::new(Vec::with_capacity(queue.len()));
-    let next = AtomicUsize::new(0);
-    rayon::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|_| loop {
-                let q = next.fetch_add(1, Ordering::Relaxed);
-                let Some(slot) = queue.get(q) else { break };
-                let task = slot.lock().ok().and_then(|mut g| g.take());
-                if let Some(t) = task {
-                    let c = run(t.k, t.rows, t.force, t.torque);
-                    if let Ok(mut d) = done.lock() {
-                        d.push((t.k, c));
-                    }
-                }
-            });
-        }
-    });
-    done.into_inner().unwrap_or_default()
+    let mut order: Vec<usize> = (0..tasks.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(tasks[i].weight));
+    let workers = rayon::current_num_threads();
+    crate::parallel::run_queue(tasks, &order, workers, |t| (t.k, run(t.k, t.rows, t.force, t.torque)))
 }
 
 /// A wall's state at this step.
@@ -297,8 +275,7 @@ pub(crate) fn wall_forces<L: ContactLaw>(
             if motion.kick {
                 let (m, r) = (&s.mass[base..base + v.len()], &s.radius[base..base + v.len()]);
                 for k in 0..v.len() {
-                    v[k] += f[k] * (half_dt / m[k]);
-                    w[k] += t[k] * (half_dt / (0.4 * m[k] * r[k] * r[k]));
+                    half_kick(&mut v[k], &mut w[k], &f[k], &t[k], m[k], r[k], half_dt);
                     bad |= !(finite(&v[k]) && finite(&w[k]));
                 }
             }
@@ -315,6 +292,14 @@ pub(crate) fn wall_forces<L: ContactLaw>(
         }
     }
     (total, any_bad)
+}
+
+/// Half a velocity Verlet kick of a sphere: `v += f·(½dt/m)`,
+/// `ω += τ·(½dt/I)` with `I = 0.4·m·r²` (both kicks of a step use it).
+#[inline(always)]
+pub(crate) fn half_kick(v: &mut Vec3, w: &mut Vec3, f: &Vec3, t: &Vec3, m: f64, r: f64, half_dt: f64) {
+    *v += f * (half_dt / m);
+    *w += t * (half_dt / (0.4 * m * r * r));
 }
 
 /// Whether every component is finite.

@@ -37,6 +37,7 @@ pub mod insertion;
 mod materials;
 mod neighbor;
 pub mod observe;
+pub mod parallel;
 mod particles;
 mod simulation;
 pub mod vtk;

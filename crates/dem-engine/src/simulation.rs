@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::config::SimConfig;
 use crate::error::EngineError;
-use crate::forces::{finite, pair_forces, wall_forces, Motion, Shared, WallNow};
+use crate::forces::{finite, half_kick, pair_forces, wall_forces, Motion, Shared, WallNow};
 use crate::grid::Grid;
 use crate::materials::{MaterialTable, PairMatrix};
 use crate::neighbor::{BuildInput, NeighborList};
@@ -289,7 +289,7 @@ impl<L: ContactLaw> Simulation<L> {
         self.checked_ids = self.next_id;
         self.prepared = true;
         self.reset_forces();
-        self.compute_forces();
+        self.forces_then_kick(false);
         Ok(())
     }
 
@@ -376,11 +376,6 @@ impl<L: ContactLaw> Simulation<L> {
         p.torque.par_iter_mut().for_each(|t| *t = Vec3::zeros());
     }
 
-    /// Adds the pair and wall forces to forces already reset.
-    fn compute_forces(&mut self) {
-        self.forces_then_kick(false);
-    }
-
     /// Adds the pair and wall forces to forces already reset; with `kick`,
     /// the wall pass then applies the second half kick chunk by chunk.
     /// Returns whether a kicked velocity is not finite.
@@ -463,8 +458,7 @@ impl<L: ContactLaw> Simulation<L> {
             .map(|(c, ((((v, w), x), (f, t)), (m, r)))| {
                 let mut out = PassSummary::default();
                 for k in 0..v.len() {
-                    v[k] += f[k] * (0.5 * dt / m[k]);
-                    w[k] += t[k] * (0.5 * dt / (0.4 * m[k] * r[k] * r[k]));
+                    half_kick(&mut v[k], &mut w[k], &f[k], &t[k], m[k], r[k], 0.5 * dt);
                     f[k] = g * m[k];
                     t[k] = Vec3::zeros();
                     x[k] += v[k] * dt;
