@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
 use crate::observables::{Observables, Profile, Provenance};
-use crate::soil::{SoilModel, MIRROR, WALL};
+use crate::soil::{SoilModel, MIRROR, SCALED_SIDE, WALL};
 use crate::surface::{
     ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile,
 };
@@ -71,6 +71,19 @@ pub struct CollapseConfig {
     /// written, so the cache keys of configs without it are unchanged).
     #[serde(default, skip_serializing_if = "is_false")]
     pub mirror_far_side: bool,
+    /// The box, with real side walls at y = 0 and y = `box_width`, is a
+    /// slice that stands for a box this wide (m): the side walls' soil-wall
+    /// static and rolling friction are scaled by `box_width /
+    /// represented_width` ([`crate::soil::SCALED_SIDE`]), so that the wall
+    /// shear per unit width of the heap, the sum over both walls of μ_w
+    /// times the wall's normal stress over the width, is the wider box's.
+    /// Not with `periodic_width` or `mirror_far_side`; at least
+    /// `box_width`. The `quick` preset: a 25 mm slice for the paper's
+    /// 100 mm box. Default: `None` (the side walls are the walls
+    /// themselves; not written, so the cache keys of configs without it are
+    /// unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub represented_width: Option<f64>,
     /// Particle radius (m).
     pub particle_radius: f64,
     /// Number of particles.
@@ -133,6 +146,7 @@ impl CollapseConfig {
             box_height: 0.10,
             periodic_width: false,
             mirror_far_side: false,
+            represented_width: None,
             particle_radius: 2.5e-3,
             particles: 8000,
             runout_length: 0.15,
@@ -205,6 +219,20 @@ impl CollapseConfig {
         }
         if self.mirror_far_side && self.periodic_width {
             return bad("mirror_far_side", "a periodic width has no side walls to mirror".into());
+        }
+        if let Some(rw) = self.represented_width {
+            if self.periodic_width || self.mirror_far_side {
+                return bad(
+                    "represented_width",
+                    "needs real side walls on both sides (not periodic_width, not mirror_far_side)".into(),
+                );
+            }
+            if !(rw.is_finite() && rw >= self.box_width) {
+                return bad(
+                    "represented_width",
+                    format!("{rw} must be at least box_width ({})", self.box_width),
+                );
+            }
         }
         if !(self.rest_angle_tolerance.is_finite() && self.rest_angle_tolerance > 0.0) {
             return bad("rest_angle_tolerance", format!("{} must be > 0", self.rest_angle_tolerance));
@@ -344,7 +372,11 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
         rayleigh_fraction: cfg.rayleigh_fraction,
         ..SimConfig::default()
     };
-    let mut sim = Simulation::new(config, (model.laws, extra), model.table()?)?;
+    let (table, side) = match cfg.represented_width {
+        Some(rw) => (model.table_with_side_walls(w / rw)?, SCALED_SIDE),
+        None => (model.table()?, WALL),
+    };
+    let mut sim = Simulation::new(config, (model.laws, extra), table)?;
     let specs = fill_growing(
         [0.0; 3],
         [l, w],
@@ -358,8 +390,8 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;
     if !cfg.periodic_width {
-        sim.add_wall(Wall::plane("side-0", Vec3::zeros(), Vec3::y(), WALL))?;
-        let far = if cfg.mirror_far_side { MIRROR } else { WALL };
+        sim.add_wall(Wall::plane("side-0", Vec3::zeros(), Vec3::y(), side))?;
+        let far = if cfg.mirror_far_side { MIRROR } else { side };
         sim.add_wall(Wall::plane("side-1", Vec3::new(0.0, w, 0.0), -Vec3::y(), far))?;
     }
     let lateral = match cfg.release {

@@ -34,7 +34,7 @@ pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
 pub use observables::{Observables, Profile, Provenance, Scalar};
 pub use shear::{overlap_area, run_shear, run_shear_with, ShearConfig};
-pub use soil::{SoilModel, MIRROR, SOIL, WALL};
+pub use soil::{SoilModel, MIRROR, SCALED_SIDE, SOIL, WALL};
 pub use surface::{ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile};
 
 use thiserror::Error;

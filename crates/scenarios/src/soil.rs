@@ -12,6 +12,12 @@ pub const WALL: u16 = 1;
 /// restitution against walls but no friction, rolling resistance or
 /// cohesion, so that it carries no shear (the mid-plane of a symmetric box).
 pub const MIRROR: u16 = 2;
+/// Material index of the side walls of a slice that stands for a wider box
+/// (the collapse's `represented_width`): the wall material with the
+/// soil-wall friction and rolling friction scaled by the slice's width over
+/// the width it stands for; only in a table made by
+/// [`SoilModel::table_with_side_walls`].
+pub const SCALED_SIDE: u16 = 3;
 
 /// A DEM soil model: what calibration tunes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -87,6 +93,30 @@ impl SoilModel {
         t.set_pair(SOIL, MIRROR, smooth);
         t.set_pair(WALL, MIRROR, smooth);
         t.set_pair(MIRROR, MIRROR, smooth);
+        Ok(t)
+    }
+
+    /// [`Self::table`] plus the side walls of a slice ([`SCALED_SIDE`],
+    /// index 3): soil-wall static and rolling friction times `scale` (in
+    /// (0, 1]), restitution and surface energy unchanged.
+    pub fn table_with_side_walls(&self, scale: f64) -> Result<MaterialTable, EngineError> {
+        if !(scale > 0.0 && scale <= 1.0) {
+            return Err(EngineError::InvalidConfig {
+                field: "side wall scale".into(),
+                reason: format!("{scale} must be in (0, 1]"),
+            });
+        }
+        let mut t = self.table()?;
+        t.add(self.wall);
+        let scaled = PairCoefficients {
+            static_friction: self.soil_wall.static_friction * scale,
+            rolling_friction: self.soil_wall.rolling_friction * scale,
+            ..self.soil_wall
+        };
+        t.set_pair(SOIL, SCALED_SIDE, scaled);
+        t.set_pair(WALL, SCALED_SIDE, scaled);
+        t.set_pair(MIRROR, SCALED_SIDE, scaled);
+        t.set_pair(SCALED_SIDE, SCALED_SIDE, scaled);
         Ok(t)
     }
 }

@@ -130,6 +130,23 @@ fn bad_configs_name_the_field() {
     let mut c = CollapseConfig::preset(Fidelity::Test);
     c.mirror_far_side = true;
     assert!(run_collapse(&m, &c, 1).unwrap_err().to_string().starts_with("mirror_far_side"));
+    // A slice standing for a wider box needs its own two real side walls,
+    // and can only stand for a box at least as wide.
+    let walled = CollapseConfig {
+        periodic_width: false,
+        represented_width: Some(0.1),
+        ..CollapseConfig::preset(Fidelity::Test)
+    };
+    assert!(walled.validate().is_ok());
+    for c in [
+        CollapseConfig { periodic_width: true, ..walled.clone() },
+        CollapseConfig { mirror_far_side: true, ..walled.clone() },
+        CollapseConfig { represented_width: Some(0.02), ..walled.clone() },
+        CollapseConfig { represented_width: Some(f64::INFINITY), ..walled.clone() },
+    ] {
+        let e = run_collapse(&m, &c, 1).unwrap_err().to_string();
+        assert!(e.starts_with("represented_width"), "{e}");
+    }
     for bad in [0.0, 0.5, f64::NAN] {
         let mut c = CollapseConfig::preset(Fidelity::Test);
         c.rayleigh_fraction = bad;
@@ -157,6 +174,29 @@ fn the_mirror_material_is_smooth_and_the_walls_are_not() {
     assert_eq!(smooth.restitution, m.soil_wall.restitution);
     assert_eq!(t.pair(SOIL, WALL).static_friction, m.soil_wall.static_friction);
     assert_eq!(t.pair(SOIL, WALL).surface_energy, 0.4);
+}
+
+/// A slice's side walls carry the soil-wall friction and rolling friction
+/// times the scale, everything else as the real walls; the soil's own pairs
+/// and the real walls are untouched.
+#[test]
+fn scaled_side_walls_scale_only_the_wall_friction() {
+    let m = SoilModel {
+        soil_wall: dem_contact::PairCoefficients { surface_energy: 0.4, ..SoilModel::default().soil_wall },
+        ..SoilModel::default()
+    };
+    let t = m.table_with_side_walls(0.25).unwrap();
+    let side = t.pair(SOIL, SCALED_SIDE);
+    assert_eq!(side.static_friction, 0.25 * m.soil_wall.static_friction);
+    assert_eq!(side.rolling_friction, 0.25 * m.soil_wall.rolling_friction);
+    assert_eq!((side.restitution, side.surface_energy), (m.soil_wall.restitution, 0.4));
+    let plain = m.table().unwrap();
+    for (a, b) in [(SOIL, SOIL), (SOIL, WALL), (SOIL, MIRROR)] {
+        assert_eq!(t.pair(a, b), plain.pair(a, b));
+    }
+    for bad in [0.0, 1.5, f64::NAN] {
+        assert!(m.table_with_side_walls(bad).is_err(), "{bad}");
+    }
 }
 
 #[test]
