@@ -24,8 +24,10 @@ use crate::parameter::Parameter;
 /// kinetic energy only (grains spinning in place no longer delay the
 /// release and the end of the flow). r12: the constant-torque rolling law
 /// forms its torque with three divisions instead of six (the same torque
-/// up to rounding).
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r12");
+/// up to rounding). r13: the `quick` collapse is a 25 mm slice between real
+/// side walls standing for the paper's 100 mm box (wall friction scaled),
+/// no longer a periodic slice.
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r13");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -55,15 +55,19 @@ pub struct Conditions {
     /// Furrow: working depth of the opener (mm; applied).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub furrow_depth_mm: Option<f64>,
-    /// Collapse: width of the box across the slope (mm; recorded, and
-    /// used by the closed-form surrogate's wall term).
+    /// Collapse: width of the box across the slope (mm). Applied to a
+    /// preset that is a walled slice standing for a wider box (`quick`:
+    /// its `represented_width`; a box no wider than the slice is simulated
+    /// as itself, between real walls); recorded with a periodic preset
+    /// (`test`); used by the closed-form surrogate's wall term.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub box_width_mm: Option<f64>,
     /// Collapse: simulate a box `box_width_mm` wide with real side walls
     /// (the model's soil-wall contact) instead of the fidelity preset's
     /// slice (applied; needs `box_width_mm`). The particle count is the
     /// preset's scaled by the width, so the fill height stays the same.
-    /// Default false: the preset (a periodic slice at `quick` and `test`).
+    /// Default false: the preset (at `quick` a 25 mm walled slice standing
+    /// for the box, at `test` a periodic slice).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub side_walls: bool,
     /// Soil moisture content (% by mass; recorded).

@@ -83,12 +83,19 @@ impl Engine<'_> {
         match e.scenario {
             ScenarioKind::Collapse => {
                 let mut c = CollapseConfig::preset(self.fidelity);
-                if let (true, Some(w)) = (e.conditions.side_walls, e.conditions.box_width_mm) {
-                    let width = w * 1e-3;
-                    c.particles = (c.particles as f64 * width / c.box_width).round() as usize;
-                    c.box_width = width;
-                    c.periodic_width = false;
-                    c.mirror_far_side = false;
+                if let Some(width) = e.conditions.box_width_mm.map(|w| w * 1e-3) {
+                    let slice = c.represented_width.is_some();
+                    if e.conditions.side_walls || (slice && width <= c.box_width) {
+                        // The box itself, between its real walls.
+                        c.particles = (c.particles as f64 * width / c.box_width).round() as usize;
+                        c.box_width = width;
+                        c.periodic_width = false;
+                        c.mirror_far_side = false;
+                        c.represented_width = None;
+                    } else if slice {
+                        // The preset's walled slice, standing for this box.
+                        c.represented_width = Some(width);
+                    }
                 }
                 Scenario::Collapse(c)
             }

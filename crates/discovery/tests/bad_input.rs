@@ -104,8 +104,8 @@ fn profile_and_condition_errors_name_the_field() {
 
 #[test]
 fn side_walls_make_the_engine_simulate_the_walled_box() {
-    // Without `side_walls` the engine runs the preset's periodic slice
-    // whatever box width is recorded; with it, a box of that width with
+    // Without `side_walls` the engine runs the `test` preset's periodic
+    // slice whatever box width is recorded; with it, a box of that width with
     // real side walls and the preset's particle count scaled by the width.
     let set = |walls: bool| -> MeasurementSet {
         let v = serde_json::json!({
@@ -135,6 +135,24 @@ fn side_walls_make_the_engine_simulate_the_walled_box() {
     assert_eq!(walled.box_width, 0.05);
     let scaled = (preset.particles as f64 * 0.05 / preset.box_width).round() as usize;
     assert_eq!(walled.particles, scaled);
+    assert!(walled.validate().is_ok());
+    // At `quick` the preset is a walled slice: a recorded box width is the
+    // width it stands for; a box no wider than the slice, or `side_walls`,
+    // is simulated as itself.
+    let quick = Engine { fidelity: scenarios::Fidelity::Quick, ..engine };
+    let preset = scenarios::CollapseConfig::preset(scenarios::Fidelity::Quick);
+    assert_eq!(preset.represented_width, Some(0.1));
+    let collapse = |s: &MeasurementSet| match quick.scenario(&s.experiments[0]) {
+        calibration::Scenario::Collapse(c) => c,
+        other => panic!("expected a collapse, got {other:?}"),
+    };
+    let slice = collapse(&set(false));
+    assert_eq!(slice.represented_width, Some(0.05));
+    assert_eq!((slice.box_width, slice.particles), (preset.box_width, preset.particles));
+    assert!(slice.validate().is_ok());
+    let walled = collapse(&set(true));
+    assert_eq!((walled.box_width, walled.represented_width), (0.05, None));
+    assert_eq!(walled.particles, 2 * preset.particles);
     assert!(walled.validate().is_ok());
 }
 

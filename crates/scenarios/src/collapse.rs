@@ -45,8 +45,11 @@ pub enum Release {
 pub enum Fidelity {
     /// The paper's box and 8 000 particles.
     Paper,
-    /// A periodic slice 25 mm (five diameters) wide, 2 000 particles, same
-    /// box length and height: the default for calibration.
+    /// A slice 25 mm (five diameters) wide between real side walls that
+    /// stands for the paper's 100 mm box (`represented_width`: the side
+    /// walls' friction and rolling friction times 0.25), 2 000 particles,
+    /// same box length and height, flow for at most 1.0 s: the default for
+    /// calibration (agreement with `paper`: `docs/collapse-fidelity.md`).
     Quick,
     /// A small periodic slice for CI.
     Test,
@@ -166,7 +169,7 @@ impl CollapseConfig {
             Fidelity::Paper => paper,
             Fidelity::Quick => Self {
                 box_width: 0.025,
-                periodic_width: true,
+                represented_width: Some(0.10),
                 particles: 2000,
                 flow_time: (0.2, 1.0),
                 ..paper

@@ -263,3 +263,18 @@ fn mean_change_counts_filled_and_emptied_stations() {
     assert!((mean_change(&a, &b) - 0.8 / 3.0).abs() < 1e-15);
     assert_eq!(mean_change(&a, &a), 0.0);
 }
+
+/// The collapse set-ups shipped in `data/collapse/` parse and validate.
+#[test]
+fn shipped_collapse_configs_are_valid() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/collapse");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let c: CollapseConfig = serde_json::from_str(&std::fs::read_to_string(&path).unwrap())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        c.validate().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        n += 1;
+    }
+    assert!(n >= 2, "half_box.json and slice_50mm.json at least");
+}
