@@ -6,7 +6,7 @@ use anyhow::Context;
 use clap::Args;
 use scenarios::{run_collapse, CollapseConfig};
 
-use crate::fidelity::{load_model, Level};
+use crate::fidelity::{load_json, load_model, Level};
 
 /// Arguments of `collapse`.
 #[derive(Args)]
@@ -43,9 +43,7 @@ pub fn run(args: Collapse) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
     let cfg = match &args.config {
         Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            let c: CollapseConfig = serde_json::from_str(&text)
-                .with_context(|| format!("{}: not a collapse config", p.display()))?;
+            let c: CollapseConfig = load_json(p, "collapse config")?;
             c.validate().with_context(|| format!("{}", p.display()))?;
             c
         }

@@ -25,15 +25,18 @@ impl Level {
     }
 }
 
+/// Reads a JSON file as `T`; errors name the file and say it is not a `what`.
+pub fn load_json<T: serde::de::DeserializeOwned>(p: &std::path::Path, what: &str) -> anyhow::Result<T> {
+    use anyhow::Context;
+    let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not a {what}", p.display()))
+}
+
 /// Reads a soil model JSON (`scenarios::SoilModel`), or the paper's
 /// optimum without a file.
 pub fn load_model(path: Option<&std::path::Path>) -> anyhow::Result<scenarios::SoilModel> {
-    use anyhow::Context;
     match path {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            serde_json::from_str(&text).with_context(|| format!("{}: not a soil model", p.display()))
-        }
+        Some(p) => load_json(p, "soil model"),
         None => Ok(scenarios::SoilModel::default()),
     }
 }

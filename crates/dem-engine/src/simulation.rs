@@ -1,6 +1,6 @@
 //! The simulation: particles, walls and a contact law, stepped in time.
 
-use dem_contact::{rayleigh_time_step, ContactLaw, HertzMindlinJkr, Vec3};
+use dem_contact::{rayleigh_time_step, ContactLaw, HertzMindlinJkr, PairCoefficients, Vec3};
 use rayon::prelude::*;
 
 use crate::config::SimConfig;
@@ -174,6 +174,40 @@ impl<L: ContactLaw> Simulation<L> {
     /// Mutable access to a wall (to change its motion mid-run).
     pub fn wall_mut(&mut self, w: usize) -> &mut Wall {
         &mut self.walls[w]
+    }
+
+    /// Changes the coefficients of material pair (a, b) mid-run: a sample
+    /// prepared without cohesion that is then made cohesive, as DEM
+    /// practice does before a shear test. Takes effect from the next step,
+    /// whose neighbour list is rebuilt for the new interaction range (and
+    /// the grid too, when the range grew past its cells); the forces already
+    /// evaluated for that step's first half kick are the old coefficients'.
+    /// Contact histories are kept; a checkpoint stores the changed table.
+    /// Errors: a material not in the table, coefficients the pair
+    /// constants refuse (the table is then unchanged).
+    pub fn set_pair(&mut self, a: u16, b: u16, c: PairCoefficients) -> Result<(), EngineError> {
+        let n = self.table.materials.len();
+        if a as usize >= n || b as usize >= n {
+            return Err(EngineError::config(
+                "set_pair",
+                format!("materials {a} and {b}: the table has {n} (0..{})", n.saturating_sub(1)),
+            ));
+        }
+        let mut table = self.table.clone();
+        table.set_pair(a, b, c);
+        let mut matrix = table.build()?;
+        if self.prepared {
+            matrix.set_gaps(&self.law, self.gap_radius);
+            let needed = 2.0 * self.gap_radius + matrix.max_gap() + self.skin;
+            if needed > self.cell_size {
+                self.grid = Some(Grid::new(&self.config.domain, needed)?);
+                self.cell_size = needed;
+            }
+            self.dirty = true;
+        }
+        self.table = table;
+        self.matrix = matrix;
+        Ok(())
     }
 
     /// The particles.

@@ -13,6 +13,9 @@
 //! measures has stayed within `servo_tolerance` of the target for 20
 //! control steps (consolidation). The lower ring and the floor then move along +x at
 //! `shear_speed` for `shear_displacement` while the lid keeps the stress.
+//! The model's cohesion acts from the fill on, or (`cohesion_from`) is
+//! switched on once the sample has settled or once it is consolidated (the
+//! servo then consolidates it again before the shear).
 //!
 //! Measurements: the shear force is the x load of the particles on the
 //! upper half of the box (upper ring and lid, which a real apparatus holds
@@ -30,7 +33,7 @@
 //! number `I = γ̇ d √(ρ/σ)` with the
 //! shear-band thickness taken as ten diameters (quasi-static below 10⁻³).
 
-use dem_contact::{ContactLaw, Vec3};
+use dem_contact::{ContactLaw, PairCoefficients, Vec3};
 use dem_engine::insertion::{FillTarget, RandomFill};
 use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::walls::{TriMesh, WallShape};
@@ -82,6 +85,36 @@ pub struct ShearConfig {
     pub consolidation_max_time: f64,
     /// Time step (s); `None`: 20 % of the Rayleigh step.
     pub time_step: Option<f64>,
+    /// When the model's cohesion (its soil-soil and soil-wall surface
+    /// energy) acts. Default, and when a file omits it:
+    /// [`CohesionFrom::Fill`] (then not written, so the cache keys of
+    /// configs without it are unchanged).
+    #[serde(default, skip_serializing_if = "CohesionFrom::is_fill")]
+    pub cohesion_from: CohesionFrom,
+}
+
+/// When a shear sample's cohesion is switched on. Cohesive grains poured
+/// into the box arch into a loose packing that the test's stresses do not
+/// close, so the sample is weaker than a compacted moist soil; DEM practice
+/// prepares the sample without cohesion and switches it on before the test
+/// (`Simulation::set_pair`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CohesionFrom {
+    /// From the fill on: the grains are cohesive while they pour.
+    #[default]
+    Fill,
+    /// Once the poured sample has settled, before the lid comes down.
+    Settled,
+    /// Once the sample is consolidated under the normal stress; the servo
+    /// then consolidates it again with cohesion before the shear starts.
+    Consolidated,
+}
+
+impl CohesionFrom {
+    fn is_fill(&self) -> bool {
+        *self == Self::Fill
+    }
 }
 
 impl ShearConfig {
@@ -110,6 +143,7 @@ impl ShearConfig {
             settle_max_time: 0.5,
             consolidation_max_time: 0.3,
             time_step: None,
+            cohesion_from: CohesionFrom::Fill,
         };
         match f {
             Fidelity::Paper => base,
@@ -225,7 +259,19 @@ fn shear_one<X: ContactLaw + Copy>(
         periodic: [false; 3],
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
-    let mut sim = Simulation::new(config, (model.laws, extra), model.table()?)?;
+    // A sample prepared dry carries no surface energy until it is switched on.
+    let dry = SoilModel {
+        soil_soil: PairCoefficients { surface_energy: 0.0, ..model.soil_soil },
+        soil_wall: PairCoefficients { surface_energy: 0.0, ..model.soil_wall },
+        ..model.clone()
+    };
+    let prepared = if cfg.cohesion_from == CohesionFrom::Fill { model } else { &dry };
+    let mut sim = Simulation::new(config, (model.laws, extra), prepared.table()?)?;
+    let switch_on = |sim: &mut Simulation<_>| -> Result<(), ScenarioError> {
+        sim.set_pair(SOIL, SOIL, model.soil_soil)?;
+        sim.set_pair(SOIL, WALL, model.soil_wall)?;
+        Ok(())
+    };
     let fill = RandomFill {
         region: Region { min: [-rad, -rad, 0.0], max: [rad, rad, fill_h] },
         sizes: soil_sizes(r, model.radius_spread),
@@ -245,6 +291,9 @@ fn shear_one<X: ContactLaw + Copy>(
         sim.add_wall(Wall::mesh("upper ring", ring(rad, 0.5 * h, top, cfg.facets, 0.0, 0.0)?, WALL))?;
     let lid = sim.add_wall(Wall::plane("lid", Vec3::new(0.0, 0.0, top), -Vec3::z(), WALL))?;
     cfg.settle.run_until_settled(&mut sim, 100, 0.05, cfg.settle_max_time)?;
+    if cfg.cohesion_from == CohesionFrom::Settled {
+        switch_on(&mut sim)?;
+    }
     // Bring the lid down to the highest particle top, then servo.
     let p = sim.particles();
     let z_top = p.position.iter().zip(&p.radius).map(|(x, r)| x.z + r).fold(0.0, f64::max);
@@ -258,17 +307,23 @@ fn shear_one<X: ContactLaw + Copy>(
         sigma
     };
     let area0 = std::f64::consts::PI * rad * rad;
-    let t_end = sim.time() + cfg.consolidation_max_time;
-    let mut consolidated = false;
-    let mut steady = 0;
-    while sim.time() < t_end {
-        sim.run(cfg.control_every)?;
-        let sigma = servo(&mut sim, area0);
-        steady = if ((sigma - target) / target).abs() < cfg.servo_tolerance { steady + 1 } else { 0 };
-        if steady >= 20 {
-            consolidated = true;
-            break;
+    let consolidate = |sim: &mut Simulation<_>| -> Result<bool, ScenarioError> {
+        let t_end = sim.time() + cfg.consolidation_max_time;
+        let mut steady = 0;
+        while sim.time() < t_end {
+            sim.run(cfg.control_every)?;
+            let sigma = servo(sim, area0);
+            steady = if ((sigma - target) / target).abs() < cfg.servo_tolerance { steady + 1 } else { 0 };
+            if steady >= 20 {
+                return Ok(true);
+            }
         }
+        Ok(false)
+    };
+    let mut consolidated = consolidate(&mut sim)?;
+    if cfg.cohesion_from == CohesionFrom::Consolidated {
+        switch_on(&mut sim)?;
+        consolidated = consolidate(&mut sim)? && consolidated;
     }
     // Shear: the lower ring and the floor move along +x.
     let t0 = sim.time();

@@ -67,3 +67,22 @@ fn bad_shear_setups_name_the_field() {
     assert_eq!(field(&|c| c.shear_displacement = 0.04), "shear_displacement");
     assert_eq!(field(&|c| c.facets = 4), "facets");
 }
+
+/// `cohesion_from` defaults to the fill and is then not written, so files
+/// and cache keys made before the field existed read and hash as before.
+#[test]
+fn cohesion_from_defaults_to_the_fill_and_is_written_only_when_set() {
+    let c = ShearConfig::preset(Fidelity::Test);
+    assert_eq!(c.cohesion_from, CohesionFrom::Fill);
+    let v = serde_json::to_value(&c).unwrap();
+    assert!(v.get("cohesion_from").is_none(), "the default is not written");
+    let back: ShearConfig = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(back, c);
+    let mut v = v;
+    v["cohesion_from"] = "consolidated".into();
+    let c2: ShearConfig = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(c2.cohesion_from, CohesionFrom::Consolidated);
+    v["cohesion_from"] = "later".into();
+    let e = serde_json::from_value::<ShearConfig>(v).unwrap_err().to_string();
+    assert!(e.contains("later") && e.contains("consolidated"), "{e}");
+}
