@@ -26,7 +26,9 @@ use crate::parameter::Parameter;
 /// forms its torque with three divisions instead of six (the same torque
 /// up to rounding). r13: the `quick` collapse is a 25 mm slice between real
 /// side walls standing for the paper's 100 mm box (wall friction scaled),
-/// no longer a periodic slice.
+/// no longer a periodic slice; the shear presets consolidate for up to
+/// 1.0 s (was 0.3 s) and switch a sample's cohesion on once it is
+/// consolidated.
 pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r13");
 
 /// The scenario of a run, with its full config.

@@ -15,7 +15,8 @@ fn sim(c: PairCoefficients, gravity: f64) -> Simulation {
         time_step: Some(2e-6),
         ..SimConfig::default()
     };
-    Simulation::new(config, HertzMindlinJkr::default(), MaterialTable::single(Material::default(), c)).unwrap()
+    Simulation::new(config, HertzMindlinJkr::default(), MaterialTable::single(Material::default(), c))
+        .unwrap()
 }
 
 fn smooth() -> PairCoefficients {
@@ -96,7 +97,8 @@ fn a_changed_pair_survives_a_checkpoint_and_bad_indices_are_refused() {
     a.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
     let specs: Vec<ParticleSpec> = (0..20)
         .map(|k| {
-            let mut p = ParticleSpec::at_rest(Vec3::new(0.006 * (k % 5) as f64, 0.006 * (k / 5) as f64, 0.004), R, 0);
+            let mut p =
+                ParticleSpec::at_rest(Vec3::new(0.006 * (k % 5) as f64, 0.006 * (k / 5) as f64, 0.004), R, 0);
             p.velocity = Vec3::new(0.05, 0.0, -0.1);
             p
         })
@@ -117,7 +119,11 @@ fn a_changed_pair_survives_a_checkpoint_and_bad_indices_are_refused() {
     b.run(2000).unwrap();
     assert_eq!(b.pair_matrix().get(0, 0).coefficients, cohesive);
     let bits = |s: &Simulation| -> Vec<u64> {
-        s.particles().position.iter().flat_map(|x| x.iter().map(|c| c.to_bits()).collect::<Vec<_>>()).collect()
+        s.particles()
+            .position
+            .iter()
+            .flat_map(|x| x.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
+            .collect()
     };
     assert_eq!(bits(&a), bits(&b));
     std::fs::remove_dir_all(&dir).ok();

@@ -81,14 +81,19 @@ pub struct ShearConfig {
     pub settle: SettleDetector,
     /// Longest settling after filling (s).
     pub settle_max_time: f64,
-    /// Longest consolidation (s).
+    /// Longest consolidation (s). Presets: 1.0 s (results version r13;
+    /// 0.3 s before, which left the `test` sample at 120 kPa and cohesive
+    /// samples unconsolidated when the shear began).
     pub consolidation_max_time: f64,
     /// Time step (s); `None`: 20 % of the Rayleigh step.
     pub time_step: Option<f64>,
     /// When the model's cohesion (its soil-soil and soil-wall surface
-    /// energy) acts. Default, and when a file omits it:
-    /// [`CohesionFrom::Fill`] (then not written, so the cache keys of
-    /// configs without it are unchanged).
+    /// energy; a capillary bridge, a law, acts from the fill) is switched
+    /// on. A model without surface energy runs as with
+    /// [`CohesionFrom::Fill`] whatever this says. Presets:
+    /// [`CohesionFrom::Consolidated`] (results version r13;
+    /// `docs/shear.md`). When a file omits it: [`CohesionFrom::Fill`], then
+    /// not written, so files made before the field read as they were made.
     #[serde(default, skip_serializing_if = "CohesionFrom::is_fill")]
     pub cohesion_from: CohesionFrom,
 }
@@ -141,9 +146,9 @@ impl ShearConfig {
             control_every: 10,
             settle: SettleDetector { rotation: true, ..SettleDetector::default() },
             settle_max_time: 0.5,
-            consolidation_max_time: 0.3,
+            consolidation_max_time: 1.0,
             time_step: None,
-            cohesion_from: CohesionFrom::Fill,
+            cohesion_from: CohesionFrom::Consolidated,
         };
         match f {
             Fidelity::Paper => base,
@@ -265,7 +270,10 @@ fn shear_one<X: ContactLaw + Copy>(
         soil_wall: PairCoefficients { surface_energy: 0.0, ..model.soil_wall },
         ..model.clone()
     };
-    let prepared = if cfg.cohesion_from == CohesionFrom::Fill { model } else { &dry };
+    // Nothing to switch on without surface energy: the run is the fill's.
+    let cohesive = model.soil_soil.surface_energy > 0.0 || model.soil_wall.surface_energy > 0.0;
+    let from = if cohesive { cfg.cohesion_from } else { CohesionFrom::Fill };
+    let prepared = if from == CohesionFrom::Fill { model } else { &dry };
     let mut sim = Simulation::new(config, (model.laws, extra), prepared.table()?)?;
     let switch_on = |sim: &mut Simulation<_>| -> Result<(), ScenarioError> {
         sim.set_pair(SOIL, SOIL, model.soil_soil)?;
@@ -291,7 +299,7 @@ fn shear_one<X: ContactLaw + Copy>(
         sim.add_wall(Wall::mesh("upper ring", ring(rad, 0.5 * h, top, cfg.facets, 0.0, 0.0)?, WALL))?;
     let lid = sim.add_wall(Wall::plane("lid", Vec3::new(0.0, 0.0, top), -Vec3::z(), WALL))?;
     cfg.settle.run_until_settled(&mut sim, 100, 0.05, cfg.settle_max_time)?;
-    if cfg.cohesion_from == CohesionFrom::Settled {
+    if from == CohesionFrom::Settled {
         switch_on(&mut sim)?;
     }
     // Bring the lid down to the highest particle top, then servo.
@@ -321,7 +329,7 @@ fn shear_one<X: ContactLaw + Copy>(
         Ok(false)
     };
     let mut consolidated = consolidate(&mut sim)?;
-    if cfg.cohesion_from == CohesionFrom::Consolidated {
+    if from == CohesionFrom::Consolidated {
         switch_on(&mut sim)?;
         consolidated = consolidate(&mut sim)? && consolidated;
     }

@@ -38,6 +38,35 @@ fn cohesionless_spheres_shear_like_spheres() {
     assert!(e < 0.05, "mean normal-stress error {e}");
 }
 
+/// Cohesion switched on once the sample is consolidated (the presets'
+/// `cohesion_from`) strengthens it at every normal stress, and raises the
+/// Mohr-Coulomb intercept by at least Rumpf's estimate from the JKR
+/// pull-off force: σ_t = (1 − ε)/ε · F/d² with F = 3πγR* and ε = 0.4,
+/// Δc = σ_t tan φ. A bonded contact under load holds more than its
+/// pull-off (the JKR attraction grows as a^{3/2} with the contact radius),
+/// so the estimate bounds the gain from below. Poured cohesive (the fill),
+/// the same soil sheared no stronger than the dry one at 40 kPa and its
+/// intercept fell (`docs/shear.md`).
+#[test]
+fn cohesion_switched_on_after_consolidation_strengthens_the_sample() {
+    let cfg = ShearConfig::preset(Fidelity::Test);
+    assert_eq!(cfg.cohesion_from, CohesionFrom::Consolidated);
+    let gamma = 10.0;
+    let dry = run_shear(&stiff(0.0), &cfg, 1).unwrap();
+    let wet = run_shear(&stiff(gamma), &cfg, 1).unwrap();
+    assert_eq!(wet.get("consolidated_all"), Some(1.0), "consolidated before the shear");
+    let (pd, pw) = (&dry.profiles["peak_shear_stress"].y, &wet.profiles["peak_shear_stress"].y);
+    assert!(pd.iter().zip(pw).all(|(d, w)| w > d), "stronger at every stress: dry {pd:?}, cohesive {pw:?}");
+    let r = cfg.particle_radius;
+    let pull_off = 3.0 * std::f64::consts::PI * gamma * 0.5 * r;
+    let porosity = 0.4;
+    let sigma_t = (1.0 - porosity) / porosity * pull_off / (2.0 * r).powi(2);
+    let phi = dry.get("friction_angle").unwrap().to_radians();
+    let rumpf = sigma_t * phi.tan();
+    let gain = wet.get("cohesion").unwrap() - dry.get("cohesion").unwrap();
+    assert!(gain > rumpf, "cohesion gain {gain:.0} Pa, Rumpf's estimate {rumpf:.0} Pa");
+}
+
 #[test]
 fn contact_area_of_offset_circles() {
     let r = 0.0309;
@@ -68,20 +97,22 @@ fn bad_shear_setups_name_the_field() {
     assert_eq!(field(&|c| c.facets = 4), "facets");
 }
 
-/// `cohesion_from` defaults to the fill and is then not written, so files
-/// and cache keys made before the field existed read and hash as before.
+/// A file without `cohesion_from` reads as the fill (as it was made) and
+/// the fill is then not written; the presets switch cohesion on once the
+/// sample is consolidated.
 #[test]
-fn cohesion_from_defaults_to_the_fill_and_is_written_only_when_set() {
+fn cohesion_from_reads_as_the_fill_when_omitted_and_is_written_only_when_set() {
     let c = ShearConfig::preset(Fidelity::Test);
-    assert_eq!(c.cohesion_from, CohesionFrom::Fill);
+    assert_eq!(c.cohesion_from, CohesionFrom::Consolidated);
     let v = serde_json::to_value(&c).unwrap();
-    assert!(v.get("cohesion_from").is_none(), "the default is not written");
+    assert_eq!(v["cohesion_from"], "consolidated");
     let back: ShearConfig = serde_json::from_value(v.clone()).unwrap();
     assert_eq!(back, c);
     let mut v = v;
-    v["cohesion_from"] = "consolidated".into();
-    let c2: ShearConfig = serde_json::from_value(v.clone()).unwrap();
-    assert_eq!(c2.cohesion_from, CohesionFrom::Consolidated);
+    v.as_object_mut().unwrap().remove("cohesion_from");
+    let old: ShearConfig = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(old.cohesion_from, CohesionFrom::Fill);
+    assert!(serde_json::to_value(&old).unwrap().get("cohesion_from").is_none());
     v["cohesion_from"] = "later".into();
     let e = serde_json::from_value::<ShearConfig>(v).unwrap_err().to_string();
     assert!(e.contains("later") && e.contains("consolidated"), "{e}");
