@@ -20,8 +20,11 @@ pub fn run(args: Collapse) -> anyhow::Result<()> {
     let model = load_model(a.model.as_deref())?;
     let t0 = std::time::Instant::now();
     let mut obs = run_collapse(&model, &cfg, a.seed)?;
-    obs.provenance.fidelity =
-        if a.config.is_some() { "custom".into() } else { format!("{:?}", a.fidelity.preset()).to_lowercase() };
+    obs.provenance.fidelity = if a.config.is_some() {
+        "custom".into()
+    } else {
+        format!("{:?}", a.fidelity.preset()).to_lowercase()
+    };
     obs.scalar("wall_clock_seconds", t0.elapsed().as_secs_f64(), "s");
     a.write_out(&obs)?;
     obs.profiles.clear();
