@@ -264,17 +264,21 @@ fn shear_one<X: ContactLaw + Copy>(
         periodic: [false; 3],
     };
     let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
-    // A sample prepared dry carries no surface energy until it is switched on.
-    let dry = SoilModel {
-        soil_soil: PairCoefficients { surface_energy: 0.0, ..model.soil_soil },
-        soil_wall: PairCoefficients { surface_energy: 0.0, ..model.soil_wall },
-        ..model.clone()
-    };
     // Nothing to switch on without surface energy: the run is the fill's.
     let cohesive = model.soil_soil.surface_energy > 0.0 || model.soil_wall.surface_energy > 0.0;
     let from = if cohesive { cfg.cohesion_from } else { CohesionFrom::Fill };
-    let prepared = if from == CohesionFrom::Fill { model } else { &dry };
-    let mut sim = Simulation::new(config, (model.laws, extra), prepared.table()?)?;
+    let table = if from == CohesionFrom::Fill {
+        model.table()?
+    } else {
+        // Prepared dry: no surface energy until it is switched on.
+        SoilModel {
+            soil_soil: PairCoefficients { surface_energy: 0.0, ..model.soil_soil },
+            soil_wall: PairCoefficients { surface_energy: 0.0, ..model.soil_wall },
+            ..model.clone()
+        }
+        .table()?
+    };
+    let mut sim = Simulation::new(config, (model.laws, extra), table)?;
     let switch_on = |sim: &mut Simulation<_>| -> Result<(), ScenarioError> {
         sim.set_pair(SOIL, SOIL, model.soil_soil)?;
         sim.set_pair(SOIL, WALL, model.soil_wall)?;
