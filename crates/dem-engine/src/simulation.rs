@@ -17,6 +17,12 @@ use crate::walls::{Wall, WallLoad};
 /// depend on it, but it bounds the work per task).
 const PASS_CHUNK: usize = 2048;
 
+/// The grid's cell size: two of the largest radii, the widest attraction
+/// gap and the Verlet skin (at least 1 nm).
+fn cell_size_for(r_max: f64, max_gap: f64, skin: f64) -> f64 {
+    (2.0 * r_max + max_gap + skin).max(1e-9)
+}
+
 /// What the fused drift pass found.
 #[derive(Default, Clone, Copy)]
 struct PassSummary {
@@ -198,7 +204,7 @@ impl<L: ContactLaw> Simulation<L> {
         let mut matrix = table.build()?;
         if self.prepared {
             matrix.set_gaps(&self.law, self.gap_radius);
-            let needed = 2.0 * self.gap_radius + matrix.max_gap() + self.skin;
+            let needed = cell_size_for(self.gap_radius, matrix.max_gap(), self.skin);
             if needed > self.cell_size {
                 self.grid = Some(Grid::new(&self.config.domain, needed)?);
                 self.cell_size = needed;
@@ -316,7 +322,7 @@ impl<L: ContactLaw> Simulation<L> {
         self.gap_radius = r_max.max(1e-12);
         self.matrix.set_gaps(&self.law, self.gap_radius);
         self.skin = self.config.skin.unwrap_or(0.4 * r_max);
-        self.cell_size = (2.0 * r_max + self.matrix.max_gap() + self.skin).max(1e-9);
+        self.cell_size = cell_size_for(r_max, self.matrix.max_gap(), self.skin);
         self.grid = Some(Grid::new(&self.config.domain, self.cell_size)?);
         self.rebuild(true, None)?;
         self.check_initial_overlaps()?;

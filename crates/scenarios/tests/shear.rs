@@ -45,7 +45,7 @@ fn cohesionless_spheres_shear_like_spheres() {
 /// Δc = σ_t tan φ. A bonded contact under load holds more than its
 /// pull-off (the JKR attraction grows as a^{3/2} with the contact radius),
 /// so the estimate bounds the gain from below. Poured cohesive (the fill),
-/// the same soil sheared no stronger than the dry one at 40 kPa and its
+/// the same soil sheared within 1 kPa of the dry one at 40 kPa and its
 /// intercept fell (`docs/shear.md`).
 #[test]
 fn cohesion_switched_on_after_consolidation_strengthens_the_sample() {
