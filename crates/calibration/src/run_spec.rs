@@ -28,8 +28,10 @@ use crate::parameter::Parameter;
 /// side walls standing for the paper's 100 mm box (wall friction scaled),
 /// no longer a periodic slice; the shear presets consolidate for up to
 /// 1.0 s (was 0.3 s) and switch a sample's cohesion on once it is
-/// consolidated.
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r13");
+/// consolidated. r14: the pair loop splits a system of fewer than 16
+/// blocks into blocks of half or a quarter the size, each reaching two or
+/// four blocks on (the same forces summed in another order).
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r14");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

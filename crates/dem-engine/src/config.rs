@@ -66,9 +66,10 @@ pub struct SimConfig {
     pub sort_every: u32,
     /// Smallest block of the parallel pair loop (particles; rounded up to
     /// a power of two). Blocks are otherwise as wide as 99.9 % of the
-    /// pairs' index spans, and the loop runs even blocks, then odd ones, in
-    /// parallel: a system of fewer than four blocks has no parallel pair
-    /// loop. The block size fixes the order of floating-point sums, so it
+    /// pairs' index spans divided by a reach of 1, 2 or 4 (the smallest that
+    /// gives 16 blocks), and the loop runs blocks in parallel, each after
+    /// the lower-coloured blocks that share particles with it: a system of
+    /// two blocks has no parallel pair loop. The block size fixes the order of floating-point sums, so it
     /// never depends on the thread count. Default: 128 (at 1024 a
     /// 2 000-particle collapse had two blocks and ran no faster on two
     /// threads than on one; at 128, 1.40× faster, and 1.5 % slower on one).

@@ -5,16 +5,21 @@
 //!
 //! Particle i's force is a sum of pair forces; floating-point sums depend on
 //! their order, so the order must not depend on the thread count. The pair
-//! loop splits particles into blocks of `B` consecutive indices (`B` is set
-//! at neighbour-list builds from the data, never from the thread count). A
-//! near pair (i, j) has `i < j ≤ i + B`, so the task of block k writes only
-//! into blocks k and k+1. Even blocks run in parallel first, then odd
-//! blocks: within a phase no two tasks write the same particle, and every
-//! particle receives its contributions in the same order whatever the
-//! number of threads. Far pairs follow serially. Newton's third law holds
-//! exactly: j receives the negation of the very number i receives.
+//! loop splits particles into blocks of `B` consecutive indices and a near
+//! pair (i, j) has `i < j ≤ i + R·B` (`B` and the reach `R` are set at
+//! neighbour-list builds from the data, never from the thread count), so
+//! the task of block k writes only into blocks k ..= k + R. Blocks are
+//! coloured k mod (R + 1); a task runs after every task of a lower colour
+//! that writes into one of its blocks ([`block_order`]). No two running
+//! tasks write the same particle, and every particle receives its
+//! contributions in the order of the colours of the tasks that write it,
+//! whatever the number of threads and the schedule. Far pairs follow
+//! serially. Newton's third law holds exactly: j receives the negation of
+//! the very number i receives.
 
 use dem_contact::{evaluate, ContactGeometry, ContactHistory, ContactKinematics, ContactLaw, Vec3};
+use std::sync::Mutex;
+
 use rayon::prelude::*;
 
 use crate::domain::Domain;
@@ -103,61 +108,60 @@ pub(crate) fn pair_forces<L: ContactLaw>(
         return;
     }
     let b = nl.block;
-    debug_assert_eq!(nl.blocks.len(), n.div_ceil(b));
-    let run_block = |k: usize, blk: &mut BlockRows, f: &mut [Vec3], t: &mut [Vec3]| -> u32 {
-        let base = k * b;
-        let rows = blk.start.len() - 1;
-        let mut touching = 0u32;
-        for r in 0..rows {
-            let i = base + r;
-            for e in blk.start[r] as usize..blk.start[r + 1] as usize {
-                let j = blk.partner(i, e);
-                if let Some(o) = pair_kernel(law, s, i, j, &mut blk.slot(e)) {
-                    f[r] += o.f;
-                    f[j - base] -= o.f;
-                    t[r] += o.ti;
-                    t[j - base] += o.tj;
-                    touching += 1;
+    let nb = nl.blocks.len();
+    debug_assert_eq!(nb, n.div_ceil(b));
+    // Block k writes into windows k ..= k + reach (`ws`, fewer at the end):
+    // partner j of row r lies in window (j − base) / b.
+    let reach = nl.reach;
+    let shift = b.trailing_zeros();
+    let run_block =
+        |k: usize, blk: &mut BlockRows, ws: &mut [std::sync::MutexGuard<'_, Window<'_>>]| -> u32 {
+            let base = k * b;
+            let rows = blk.start.len() - 1;
+            let mut touching = 0u32;
+            for r in 0..rows {
+                let i = base + r;
+                for e in blk.start[r] as usize..blk.start[r + 1] as usize {
+                    let j = blk.partner(i, e);
+                    if let Some(o) = pair_kernel(law, s, i, j, &mut blk.slot(e)) {
+                        ws[0].force[r] += o.f;
+                        ws[0].torque[r] += o.ti;
+                        let jr = j - base;
+                        let w = &mut ws[jr >> shift];
+                        w.force[jr & (b - 1)] -= o.f;
+                        w.torque[jr & (b - 1)] += o.tj;
+                        touching += 1;
+                    }
                 }
             }
-        }
-        touching
-    };
-    contacts.resize(nl.blocks.len(), 0);
-    let weight =
-        |k: usize, rows: &BlockRows| rows.offset.len() as u64 + CONTACT_WEIGHT * u64::from(contacts[k]);
-    // Even blocks, then odd ones: block k writes into blocks k and k + 1.
-    let even: Vec<BlockTask<'_>> = nl
+            touching
+        };
+    contacts.resize(nb, 0);
+    let priority: Vec<u64> = nl
         .blocks
-        .chunks_mut(2)
-        .zip(force.chunks_mut(2 * b))
-        .zip(torque.chunks_mut(2 * b))
-        .enumerate()
-        .map(|(m, ((blk, f), t))| {
-            let w = weight(2 * m, &blk[0]);
-            BlockTask { k: 2 * m, weight: w, rows: &mut blk[0], force: f, torque: t }
-        })
+        .iter()
+        .zip(contacts.iter())
+        .map(|(rows, &c)| rows.offset.len() as u64 + CONTACT_WEIGHT * u64::from(c))
         .collect();
-    let mut counted = run_phase(even, &run_block);
-    if n > b {
-        let odd: Vec<BlockTask<'_>> = nl
-            .blocks
-            .chunks_mut(2)
-            .zip(force[b..].chunks_mut(2 * b))
-            .zip(torque[b..].chunks_mut(2 * b))
-            .enumerate()
-            .filter_map(|(m, ((blk, f), t))| {
-                blk.get_mut(1).map(|rows| {
-                    let w = weight(2 * m + 1, rows);
-                    BlockTask { k: 2 * m + 1, weight: w, rows, force: f, torque: t }
-                })
-            })
-            .collect();
-        counted.extend(run_phase(odd, &run_block));
-    }
-    for (k, c) in counted {
-        contacts[k] = c;
-    }
+    let windows: Vec<Mutex<Window<'_>>> = force
+        .chunks_mut(b)
+        .zip(torque.chunks_mut(b))
+        .map(|(force, torque)| Mutex::new(Window { force, torque }))
+        .collect();
+    let tasks: Vec<(usize, &mut BlockRows)> = nl.blocks.iter_mut().enumerate().collect();
+    let workers = rayon::current_num_threads();
+    let counted =
+        crate::parallel::run_graph(tasks, &priority, &block_order(nb, reach), workers, |(k, rows)| {
+            // Never contended: the order of `block_order` keeps tasks that
+            // share a window apart; the locks only prove it to the compiler.
+            let mut ws: Vec<_> = windows[k..(k + reach + 1).min(nb)]
+                .iter()
+                .map(|w| w.lock().expect("pair-loop window"))
+                .collect();
+            run_block(k, rows, &mut ws)
+        });
+    drop(windows);
+    contacts.copy_from_slice(&counted);
     for fp in nl.far.iter_mut() {
         let (i, j) = (fp.i as usize, fp.j as usize);
         if let Some(o) = pair_kernel(law, s, i, j, &mut fp.hist) {
@@ -174,37 +178,35 @@ pub(crate) fn pair_forces<L: ContactLaw>(
 /// neighbour out of reach costs a distance check): 8.
 const CONTACT_WEIGHT: u64 = 8;
 
-/// One task of a pair-loop phase: block `k`'s rows and the force and torque
-/// windows it writes (its own block and the next).
-struct BlockTask<'a> {
-    k: usize,
-    /// Estimated work: entries plus [`CONTACT_WEIGHT`] per contact of the
-    /// previous step.
-    weight: u64,
-    rows: &'a mut BlockRows,
+/// The force and torque rows of one block, written by the pair loop's
+/// tasks of that block and of the `reach` blocks before it.
+struct Window<'a> {
     force: &'a mut [Vec3],
     torque: &'a mut [Vec3],
 }
 
-/// Runs the tasks of one phase (they write disjoint particles) on the
-/// pool's threads and returns each block's contact count. The threads take
-/// the tasks from one queue ([`crate::parallel::run_queue`]), heaviest
-/// first (longest processing time first). Blocks differ in work: on the
-/// 8 000 bed the bottom block took 1.8 times as long as the top full one
-/// while their neighbour entries were within 4 % of each other, and with
-/// each phase split in fixed halves the two threads were busy 84-86 % of
-/// the pair loop's time (traced; 87-89 % with this schedule). Which thread
-/// runs a block changes nothing it computes: results stay bitwise the same
-/// for any thread count.
-fn run_phase<F>(tasks: Vec<BlockTask<'_>>, run: &F) -> Vec<(usize, u32)>
-where
-    F: Fn(usize, &mut BlockRows, &mut [Vec3], &mut [Vec3]) -> u32 + Sync,
-{
-    // Heaviest first; ties in block order.
-    let mut order: Vec<usize> = (0..tasks.len()).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(tasks[i].weight));
-    let workers = rayon::current_num_threads();
-    crate::parallel::run_queue(tasks, &order, workers, |t| (t.k, run(t.k, t.rows, t.force, t.torque)))
+/// The pair loop's order of blocks, as the tasks each one unlocks: block
+/// k (colour k mod (R + 1)) writes into blocks k ..= k + R, so it shares
+/// particles with the blocks within R of it, and of any two such tasks the
+/// one of lower colour runs first. With R = 1 that is the even-then-odd
+/// order of a two-phase loop; without its barrier an odd block starts as
+/// soon as its two even neighbours are done, and the threads take ready
+/// blocks heaviest first ([`crate::parallel::run_graph`]). Blocks differ in
+/// work: on the 8 000 bed the bottom block took 1.8 times as long as the
+/// top full one while their neighbour entries were within 4 % of each
+/// other. Traced there (session 12, 2 threads, share of the pair loop's
+/// time the threads were busy): two phases with a barrier, 8 blocks, 86 %;
+/// this order, 8 blocks (R = 1) 90-92 %, 16 blocks (R = 2) 97 %, 32 blocks
+/// (R = 4) 96 %.
+fn block_order(nb: usize, reach: usize) -> Vec<Vec<usize>> {
+    let c = reach + 1;
+    (0..nb)
+        .map(|k| {
+            (k.saturating_sub(reach)..(k + reach + 1).min(nb))
+                .filter(|&d| d % c > k % c && d.abs_diff(k) <= reach)
+                .collect()
+        })
+        .collect()
 }
 
 /// A wall's state at this step.

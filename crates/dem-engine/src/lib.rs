@@ -12,8 +12,9 @@
 //! therefore never reduces floating-point sums in an order that depends on
 //! scheduling: particles are sorted by grid cell, split into blocks whose
 //! size depends only on the data, and each block's pairs are evaluated by
-//! one task that writes only into its own and the next block; even blocks
-//! run in parallel, then odd ones (see `forces.rs`). Newton's third law is
+//! one task that writes only into its own and the next `reach` blocks; a
+//! task runs after the tasks of lower colour (block index mod reach + 1)
+//! that share particles with it (see `forces.rs`). Newton's third law is
 //! exact, because j receives the negation of the number i receives.
 //!
 //! # Broad phase

@@ -5,7 +5,7 @@
 //! Particles are split into blocks of `block` consecutive indices, the
 //! blocks of the deterministic parallel pair loop (`forces.rs`). Each block
 //! owns its rows: row i holds the partners j > i (current indices) with
-//! `j − i ≤ block` within `r_i + r_j + gap + skin`, sorted, each with a
+//! `j − i ≤ reach · block` within `r_i + r_j + gap + skin`, sorted, each with a
 //! compact [`PairState`] (24 bytes) and, only when the contact law says it
 //! needs them ([`dem_contact::ContactLaw::history_needs`]), a rolling spring
 //! and a largest overlap. Pairs of wider span (periodic wrap-around, stray
@@ -25,7 +25,8 @@
 //! * **full** — after a re-sort or a removal: every pair's state is found
 //!   through the particles' previous indices in the old list (its vectors
 //!   negated when the re-sort swapped the pair's order, since they act on
-//!   i), and the block size is chosen again from the pair spans. Both lists
+//!   i), and the block size and reach are chosen again from the pair
+//!   spans. Both lists
 //!   exist meanwhile, so the engine re-sorts only when locality has decayed
 //!   (`SimConfig::sort_every`).
 //!
@@ -274,6 +275,11 @@ pub struct NeighborList {
     pub far: Vec<FarPair>,
     /// Block size of the parallel loop (a power of two).
     pub block: usize,
+    /// How many blocks beyond its own a near pair may reach: a near pair
+    /// has `j − i ≤ reach · block` (1, 2 or 4; `reach · block` is at most
+    /// [`MAX_BLOCK`]). 1 in checkpoints written before it was recorded.
+    #[serde(default = "one")]
+    pub reach: usize,
     /// Particles at the last build.
     pub particles: usize,
     /// Which optional history parts are stored.
@@ -287,6 +293,10 @@ pub struct NeighborList {
     /// rounded reference (m): the displacement test adds it, so rounding
     /// never hides a move.
     pub reference_error: f64,
+}
+
+fn one() -> usize {
+    1
 }
 
 mod needs_serde {
@@ -377,6 +387,7 @@ impl NeighborList {
         let in_place = inp.previous_index.is_none()
             && self.particles == n
             && self.block > 0
+            && self.reach > 0
             && self.needs == inp.needs
             && self.blocks.len() == n.div_ceil(self.block);
         let mut reference = std::mem::take(&mut self.reference);
@@ -400,6 +411,7 @@ impl NeighborList {
     fn rebuild_in_place(&mut self, inp: &BuildInput<'_>) {
         let n = inp.particles.len();
         let b = self.block;
+        let span = self.reach * b;
         let needs = self.needs;
         let far_new: Vec<Vec<(u32, u32)>> = self
             .blocks
@@ -416,7 +428,7 @@ impl NeighborList {
                         let i = k * b + r;
                         candidates(inp, i, cand);
                         for &j in cand.iter() {
-                            if j as usize - i <= b {
+                            if j as usize - i <= span {
                                 let h = blk.find(r, i, j).map(|e| blk.history(e)).unwrap_or_default();
                                 scratch.push(i, j, &h, needs);
                             } else {
@@ -461,7 +473,7 @@ impl NeighborList {
             .reduce(|| [0u64; 33], |a, b| std::array::from_fn(|k| a[k] + b[k]));
         let total: u64 = counts.iter().sum();
         let min_block = inp.min_block.next_power_of_two();
-        let block = if total == 0 {
+        let cover = if total == 0 {
             min_block
         } else {
             let keep = total - total / 1000;
@@ -477,6 +489,7 @@ impl NeighborList {
             (1usize << bits).max(min_block)
         }
         .min(MAX_BLOCK);
+        let (block, reach) = split_cover(cover, n, min_block);
 
         // 2. The old list's live states, keyed by new indices and bucketed
         //    by the new lower index; each old block is freed once read, so
@@ -544,7 +557,7 @@ impl NeighborList {
                         let from = &mine[r / bucket];
                         for &j in cand.iter() {
                             let h = from.find(i as u32, j).unwrap_or_default();
-                            if j as usize - i <= block {
+                            if j as usize - i <= cover {
                                 new.push(i, j, &h, needs);
                             } else {
                                 far.push(FarPair { i: i as u32, j, hist: h });
@@ -570,6 +583,7 @@ impl NeighborList {
             blocks,
             far,
             block,
+            reach,
             particles: n,
             needs,
             far_after_full,
@@ -578,6 +592,27 @@ impl NeighborList {
         };
     }
 }
+
+/// Splits the pairs' index span `cover` (a power of two, at least
+/// `min_block`) into a block size and a reach, `block · reach = cover`:
+/// the smallest reach among 1, 2 and 4 that gives at least
+/// [`TARGET_BLOCKS`] blocks, with blocks no smaller than `min_block`.
+/// Depends on the data only, never on the thread count.
+fn split_cover(cover: usize, n: usize, min_block: usize) -> (usize, usize) {
+    let mut reach = 1;
+    while reach < 4 && n.div_ceil(cover / reach) < TARGET_BLOCKS && cover / (2 * reach) >= min_block {
+        reach *= 2;
+    }
+    (cover / reach, reach)
+}
+
+/// How many blocks the pair loop should have at least, so that two or
+/// more threads can share its tasks evenly: 16. On the 8 000 particle bed
+/// (pair spans up to 1 024 indices) one block of 1 024 per reach gave
+/// 8 blocks and its two threads were busy 90-92 % of the pair loop's time,
+/// blocks of 512 reaching two blocks 97 %, blocks of 256 reaching four
+/// 96 % (traced, session 12).
+pub const TARGET_BLOCKS: usize = 16;
 
 /// A history with its vectors negated: the same contact seen from j.
 fn flipped(mut h: ContactHistory) -> ContactHistory {

@@ -1,10 +1,16 @@
-//! A work queue on the current rayon pool: independent tasks taken by the
-//! pool's threads one at a time in a given order (longest first, say), so
-//! that a batch of unequal tasks does not end waiting for a long one that
-//! started last. Used by the pair loop's phases and by the calibration's
-//! batches of simulations.
+//! Work queues on the current rayon pool.
+//!
+//! * [`run_queue`]: independent tasks taken by the pool's threads one at a
+//!   time in a given order (longest first, say), so that a batch of unequal
+//!   tasks does not end waiting for a long one that started last. Used by
+//!   the calibration's batches of simulations.
+//! * [`run_graph`]: tasks with prerequisites, each started as soon as its
+//!   prerequisites have finished, the most important ready task first.
+//!   Used by the pair loop, whose odd blocks wait only for their two even
+//!   neighbours instead of for a barrier after all even blocks.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::collections::BinaryHeap;
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// Runs every task with `run`, `workers` at a time (at most the number of
@@ -51,9 +57,191 @@ where
     results.into_iter().map(|m| m.into_inner().ok().flatten().expect("every task ran")).collect()
 }
 
+/// Runs every task with `run`, `workers` at a time, where task `i` may
+/// start only after every task `p` with `i` in `unlocks[p]` has finished.
+/// Among the tasks ready to start, the one of highest `priority` goes first
+/// (ties: the lower index). Returns the results in the order of `tasks`.
+/// With one worker the tasks run on the calling thread in that order.
+///
+/// Which thread runs a task, and when, is up to the schedule; a caller whose
+/// results must not depend on it makes every order that the prerequisites
+/// allow give the same result.
+///
+/// # Panics
+/// If `priority` or `unlocks` does not have one entry per task, if an entry
+/// of `unlocks` is out of range, if the prerequisites form a cycle (every
+/// remaining task waits), or if `run` panics (propagated; the other
+/// workers stop taking tasks).
+pub fn run_graph<T, R, F>(
+    tasks: Vec<T>,
+    priority: &[u64],
+    unlocks: &[Vec<usize>],
+    workers: usize,
+    run: F,
+) -> Vec<R>
+where
+    T: Send,
+    R: Send,
+    F: Fn(T) -> R + Sync,
+{
+    let n = tasks.len();
+    assert_eq!(priority.len(), n, "one priority per task");
+    assert_eq!(unlocks.len(), n, "one unlock list per task");
+    let mut waiting = vec![0u32; n];
+    for &d in unlocks.iter().flatten() {
+        assert!(d < n, "unlocked task {d} out of range");
+        waiting[d] += 1;
+    }
+    let key = |i: usize| (priority[i], std::cmp::Reverse(i));
+    let mut heap: BinaryHeap<_> = (0..n).filter(|&i| waiting[i] == 0).map(key).collect();
+    let slots: Vec<Mutex<Option<T>>> = tasks.into_iter().map(|t| Mutex::new(Some(t))).collect();
+    let results: Vec<Mutex<Option<R>>> = slots.iter().map(|_| Mutex::new(None)).collect();
+    let take = |i: usize| slots[i].lock().ok().and_then(|mut g| g.take()).expect("each task once");
+    let put = |i: usize, r: R| {
+        if let Ok(mut g) = results[i].lock() {
+            *g = Some(r);
+        }
+    };
+    let workers = workers.min(n);
+    if workers <= 1 {
+        let mut left = waiting;
+        while let Some((_, std::cmp::Reverse(i))) = heap.pop() {
+            put(i, run(take(i)));
+            for &d in &unlocks[i] {
+                left[d] -= 1;
+                if left[d] == 0 {
+                    heap.push(key(d));
+                }
+            }
+        }
+    } else {
+        let left: Vec<AtomicU32> = waiting.into_iter().map(AtomicU32::new).collect();
+        let ready = Mutex::new(heap);
+        let finished = AtomicUsize::new(0);
+        let stop = AtomicBool::new(false);
+        // Sets `stop` if `run` unwinds, so that the others do not wait for
+        // a task that will never finish.
+        struct StopOnUnwind<'a>(&'a AtomicBool);
+        impl Drop for StopOnUnwind<'_> {
+            fn drop(&mut self) {
+                if std::thread::panicking() {
+                    self.0.store(true, Ordering::Release);
+                }
+            }
+        }
+        rayon::scope(|s| {
+            for _ in 0..workers {
+                s.spawn(|_| {
+                    let mut idle = 0u32;
+                    while !stop.load(Ordering::Acquire) {
+                        let next = ready.lock().ok().and_then(|mut h| h.pop());
+                        let Some((_, std::cmp::Reverse(i))) = next else {
+                            if finished.load(Ordering::Acquire) == n {
+                                break;
+                            }
+                            // Another worker runs a prerequisite: wait for it.
+                            idle += 1;
+                            if idle < 64 {
+                                std::hint::spin_loop();
+                            } else {
+                                std::thread::yield_now();
+                            }
+                            continue;
+                        };
+                        idle = 0;
+                        let guard = StopOnUnwind(&stop);
+                        put(i, run(take(i)));
+                        drop(guard);
+                        for &d in &unlocks[i] {
+                            if left[d].fetch_sub(1, Ordering::AcqRel) == 1 {
+                                if let Ok(mut h) = ready.lock() {
+                                    h.push(key(d));
+                                }
+                            }
+                        }
+                        finished.fetch_add(1, Ordering::AcqRel);
+                    }
+                });
+            }
+        });
+    }
+    results
+        .into_iter()
+        .map(|m| m.into_inner().ok().flatten().expect("every task ran (the prerequisites have no cycle)"))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A chain of even and odd tasks as the pair loop builds it: odd task k
+    /// after k − 1 and k + 1.
+    fn chain(n: usize) -> Vec<Vec<usize>> {
+        (0..n)
+            .map(|k| {
+                if k % 2 == 0 {
+                    [k.wrapping_sub(1), k + 1].into_iter().filter(|&d| d < n).collect()
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn graph_tasks_start_only_after_their_prerequisites() {
+        let n = 23;
+        let unlocks = chain(n);
+        let priority: Vec<u64> = (0..n as u64).map(|k| (k * 7919) % 13).collect();
+        for workers in [1, 2, 3, 8] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(workers).build().unwrap();
+            let done: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+            let out = pool.install(|| {
+                run_graph((0..n).collect(), &priority, &unlocks, workers, |k: usize| {
+                    let ok = k % 2 == 0
+                        || (done[k - 1].load(Ordering::Acquire)
+                            && done.get(k + 1).is_none_or(|d| d.load(Ordering::Acquire)));
+                    done[k].store(true, Ordering::Release);
+                    (k, ok)
+                })
+            });
+            assert_eq!(
+                out.iter().map(|r| r.0).collect::<Vec<_>>(),
+                (0..n).collect::<Vec<_>>(),
+                "{workers} workers"
+            );
+            assert!(out.iter().all(|r| r.1), "{workers} workers: a task ran before a prerequisite");
+        }
+    }
+
+    #[test]
+    fn one_graph_worker_takes_ready_tasks_by_priority() {
+        let seen = Mutex::new(Vec::new());
+        // 0 and 2 ready; 1 waits for both.
+        run_graph(vec![0, 1, 2], &[1, 9, 5], &chain(3), 1, |t| seen.lock().unwrap().push(t));
+        assert_eq!(seen.into_inner().unwrap(), vec![2, 0, 1]);
+    }
+
+    #[test]
+    #[should_panic(expected = "every task ran")]
+    fn a_cycle_is_refused() {
+        run_graph(vec![0, 1], &[0, 0], &[vec![1], vec![0]], 1, |t: i32| t);
+    }
+
+    #[test]
+    #[should_panic(expected = "boom")]
+    fn a_panicking_graph_task_stops_the_others() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        pool.install(|| {
+            run_graph((0..9).collect(), &[0; 9], &chain(9), 2, |k: usize| {
+                if k == 2 {
+                    panic!("boom");
+                }
+                k
+            })
+        });
+    }
 
     #[test]
     fn results_come_back_in_task_order_for_any_worker_count() {

@@ -9,9 +9,13 @@ use dem_engine::*;
 /// A cohesive pour into a box with a mesh ramp, small blocks so that the
 /// parallel loop has many of them (and far pairs across the periodic axis).
 fn pour() -> Simulation {
+    pour_with(32)
+}
+
+fn pour_with(min_block: usize) -> Simulation {
     let config = SimConfig {
         domain: Domain { min: [0.0, 0.0, 0.0], max: [0.06, 0.03, 0.08], periodic: [false, true, false] },
-        min_block: 32,
+        min_block,
         ..SimConfig::default()
     };
     let c = PairCoefficients {
@@ -54,17 +58,22 @@ fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
 
 #[test]
 fn thread_count_does_not_change_a_single_bit() {
-    let run = || {
-        let mut s = pour();
-        s.run(10_000).unwrap();
-        assert!(s.rebuild_count() > 5);
-        (state_hash(&s), s.wall_loads().to_vec(), s.particles().len())
-    };
-    let one = with_threads(1, run);
-    let two = with_threads(2, run);
-    let three = with_threads(3, run);
-    assert_eq!(one, two);
-    assert_eq!(one, three);
+    // Small blocks: pairs reach over several blocks. Large ones: each
+    // block's pairs reach only the next block, and there are few blocks.
+    for (min_block, reach) in [(32, 4), (256, 1)] {
+        let run = || {
+            let mut s = pour_with(min_block);
+            s.run(10_000).unwrap();
+            assert!(s.rebuild_count() > 5);
+            assert_eq!(s.neighbors().reach, reach, "min_block {min_block}");
+            (state_hash(&s), s.wall_loads().to_vec(), s.particles().len())
+        };
+        let one = with_threads(1, run);
+        let two = with_threads(2, run);
+        let three = with_threads(3, run);
+        assert_eq!(one, two, "min_block {min_block}");
+        assert_eq!(one, three, "min_block {min_block}");
+    }
 }
 
 #[test]
