@@ -92,8 +92,11 @@ impl Engine<'_> {
                         c.periodic_width = false;
                         c.mirror_far_side = false;
                         c.represented_width = None;
+                        c.cohesive_slice = None;
                     } else if slice {
-                        // The preset's walled slice, standing for this box.
+                        // The preset's walled slice, standing for this box
+                        // (its wider slice for cohesive soil too, or the
+                        // box itself where that is no narrower).
                         c.represented_width = Some(width);
                     }
                 }

@@ -48,7 +48,9 @@ pub enum Fidelity {
     /// A slice 25 mm (five diameters) wide between real side walls that
     /// stands for the paper's 100 mm box (`represented_width`: the side
     /// walls' friction and rolling friction times 0.25), 2 000 particles,
-    /// same box length and height, flow for at most 1.0 s: the default for
+    /// same box length and height, flow for at most 1.0 s; for soil whose
+    /// JKR pull-off exceeds 4.5 grain weights a 50 mm slice (4 000
+    /// particles, flow for at most 3.0 s; `cohesive_slice`): the default for
     /// calibration (agreement with `paper`: `docs/collapse-fidelity.md`).
     Quick,
     /// A small periodic slice for CI.
@@ -87,6 +89,18 @@ pub struct CollapseConfig {
     /// unchanged).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub represented_width: Option<f64>,
+    /// A wider slice for strongly cohesive soil: when the soil's JKR
+    /// pull-off force is more than `above_bond` grain weights
+    /// ([`SoilModel::bond_number`]) the slice is `box_width` wide instead
+    /// (particles scaled with the width) and flows for up to `flow_time`.
+    /// Needs `represented_width`; a wider slice than the box it stands for
+    /// is the box itself. The `quick` preset: 50 mm and up to 3.0 s above
+    /// 4.5 grain weights (`docs/collapse-fidelity.md`: a 25 mm slice reads
+    /// 6° low at 5.5 grain weights and agrees at 3.9; 50 mm agrees at 5.5).
+    /// Default: `None` (not written, so the cache keys of configs without
+    /// it are unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesive_slice: Option<CohesiveSlice>,
     /// Particle radius (m).
     pub particle_radius: f64,
     /// Number of particles.
@@ -128,6 +142,18 @@ pub struct CollapseConfig {
     pub rayleigh_fraction: f64,
 }
 
+/// See [`CollapseConfig::cohesive_slice`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CohesiveSlice {
+    /// Pull-off force in grain weights above which the wider slice runs.
+    pub above_bond: f64,
+    /// Width of the wider slice (m).
+    pub box_width: f64,
+    /// Shortest and longest flow time of the wider slice (s).
+    pub flow_time: (f64, f64),
+}
+
 fn default_rayleigh_fraction() -> f64 {
     0.2
 }
@@ -150,6 +176,7 @@ impl CollapseConfig {
             periodic_width: false,
             mirror_far_side: false,
             represented_width: None,
+            cohesive_slice: None,
             particle_radius: 2.5e-3,
             particles: 8000,
             runout_length: 0.15,
@@ -170,6 +197,11 @@ impl CollapseConfig {
             Fidelity::Quick => Self {
                 box_width: 0.025,
                 represented_width: Some(0.10),
+                cohesive_slice: Some(CohesiveSlice {
+                    above_bond: 4.5,
+                    box_width: 0.05,
+                    flow_time: (0.2, 3.0),
+                }),
                 particles: 2000,
                 flow_time: (0.2, 1.0),
                 ..paper
@@ -237,6 +269,23 @@ impl CollapseConfig {
                 );
             }
         }
+        if let Some(cs) = &self.cohesive_slice {
+            if self.represented_width.is_none() {
+                return bad("cohesive_slice", "needs represented_width (a walled slice to widen)".into());
+            }
+            if !(cs.above_bond.is_finite() && cs.above_bond >= 0.0) {
+                return bad("cohesive_slice.above_bond", format!("{} must be >= 0", cs.above_bond));
+            }
+            if !(cs.box_width.is_finite() && cs.box_width >= self.box_width) {
+                return bad(
+                    "cohesive_slice.box_width",
+                    format!("{} must be at least box_width ({})", cs.box_width, self.box_width),
+                );
+            }
+            if !(cs.flow_time.0 >= 0.0 && cs.flow_time.0 <= cs.flow_time.1) {
+                return bad("cohesive_slice.flow_time", "must satisfy 0 <= shortest <= longest".into());
+            }
+        }
         if !(self.rest_angle_tolerance.is_finite() && self.rest_angle_tolerance > 0.0) {
             return bad("rest_angle_tolerance", format!("{} must be > 0", self.rest_angle_tolerance));
         }
@@ -255,6 +304,25 @@ impl CollapseConfig {
             return bad("slope_band", "must satisfy 0 <= low < high <= 1".into());
         }
         Ok(())
+    }
+
+    /// The set-up that runs for `model`: this one, or with the soil
+    /// cohesive enough, its [`Self::cohesive_slice`] (then no longer
+    /// listed). Deterministic in the model; the cache key of a run is
+    /// the configuration as given, which names the rule.
+    pub fn for_model(&self, model: &SoilModel) -> CollapseConfig {
+        let mut c = self.clone();
+        let Some(cs) = c.cohesive_slice.take() else { return c };
+        let Some(rw) = c.represented_width else { return c };
+        if model.bond_number(c.particle_radius) <= cs.above_bond {
+            return c;
+        }
+        let width = cs.box_width.min(rw);
+        c.particles = (c.particles as f64 * width / c.box_width).round() as usize;
+        c.box_width = width;
+        c.represented_width = (width < rw).then_some(rw);
+        c.flow_time = cs.flow_time;
+        c
     }
 }
 
@@ -357,6 +425,8 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     cfg: &CollapseConfig,
     seed: u64,
 ) -> Result<Observables, ScenarioError> {
+    cfg.validate()?;
+    let cfg = &cfg.for_model(model);
     cfg.validate()?;
     let (l, w, h, r) = (cfg.box_length, cfg.box_width, cfg.box_height, cfg.particle_radius);
     // The factory fills a taller region at a packing a random sequential

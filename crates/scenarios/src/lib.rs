@@ -28,7 +28,7 @@ mod shear;
 mod soil;
 mod surface;
 
-pub use collapse::{run_collapse, run_collapse_with, CollapseConfig, Fidelity, Release};
+pub use collapse::{run_collapse, run_collapse_with, CohesiveSlice, CollapseConfig, Fidelity, Release};
 pub use furrow::{opener_mesh, run_furrow, run_furrow_with, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};

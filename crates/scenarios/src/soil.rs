@@ -96,6 +96,15 @@ impl SoilModel {
         Ok(t)
     }
 
+    /// The soil's JKR pull-off force between two grains of radius
+    /// `radius`, 3πγR* with R* = radius/2, in grain weights (ρ·4/3·πr³·g,
+    /// g = 9.81 m/s²): the granular Bond number of its cohesion. A capillary
+    /// bridge in `laws` is not counted.
+    pub fn bond_number(&self, radius: f64) -> f64 {
+        let weight = self.soil.density * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) * 9.81;
+        dem_contact::jkr::pull_off_force(self.soil_soil.surface_energy, 0.5 * radius) / weight
+    }
+
     /// [`Self::table`] plus the side walls of a slice ([`SCALED_SIDE`],
     /// index 3): soil-wall static and rolling friction times `scale` (in
     /// (0, 1]), restitution and surface energy unchanged.

@@ -199,6 +199,77 @@ fn scaled_side_walls_scale_only_the_wall_friction() {
     }
 }
 
+/// The Bond number is the JKR pull-off 3πγR* over a grain's weight,
+/// computed here from the closed form by hand.
+#[test]
+fn the_bond_number_is_the_pull_off_in_grain_weights() {
+    let r = 2.5e-3;
+    let mut m = SoilModel::default();
+    m.soil_soil.surface_energy = 0.5;
+    let weight = 1661.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r * 9.81;
+    let pull = 3.0 * std::f64::consts::PI * 0.5 * (r / 2.0);
+    assert!((m.bond_number(r) - pull / weight).abs() < 1e-12);
+    // The sets of docs/collapse-fidelity.md: h (γ 0.35) 3.9, e (γ 0.5) 5.5.
+    assert!((m.bond_number(r) - 5.52).abs() < 0.01, "{}", m.bond_number(r));
+    m.soil_soil.surface_energy = 0.0;
+    assert_eq!(m.bond_number(r), 0.0);
+}
+
+/// `quick` widens its slice for soil more cohesive than 4.5 grain weights,
+/// with the particles in proportion and the longer flow; a box no wider
+/// than the wider slice is simulated as itself.
+#[test]
+fn a_cohesive_soil_gets_the_wider_slice() {
+    let quick = CollapseConfig::preset(Fidelity::Quick);
+    let mut m = SoilModel::default();
+    m.soil_soil.surface_energy = 0.35; // 3.9 grain weights
+    let weak = quick.for_model(&m);
+    assert_eq!(weak, CollapseConfig { cohesive_slice: None, ..quick.clone() });
+    m.soil_soil.surface_energy = 0.5; // 5.5 grain weights
+    let strong = quick.for_model(&m);
+    assert_eq!((strong.box_width, strong.particles, strong.flow_time), (0.05, 4000, (0.2, 3.0)));
+    assert_eq!((strong.represented_width, strong.cohesive_slice), (Some(0.10), None));
+    assert!(strong.validate().is_ok());
+    let narrow_box = CollapseConfig { represented_width: Some(0.04), ..quick.clone() };
+    let real = narrow_box.for_model(&m);
+    assert_eq!((real.box_width, real.particles, real.represented_width), (0.04, 3200, None));
+    // No rule, or a config that is not a slice: unchanged.
+    let paper = CollapseConfig::preset(Fidelity::Paper);
+    assert_eq!(paper.for_model(&m), paper);
+}
+
+#[test]
+fn bad_cohesive_slices_are_refused_by_name() {
+    let m = SoilModel::default();
+    let quick = CollapseConfig::preset(Fidelity::Quick);
+    let cs = quick.cohesive_slice.unwrap();
+    let cases = [
+        (CollapseConfig { represented_width: None, ..quick.clone() }, "cohesive_slice:"),
+        (
+            CollapseConfig {
+                cohesive_slice: Some(CohesiveSlice { above_bond: f64::NAN, ..cs }),
+                ..quick.clone()
+            },
+            "cohesive_slice.above_bond",
+        ),
+        (
+            CollapseConfig { cohesive_slice: Some(CohesiveSlice { box_width: 0.01, ..cs }), ..quick.clone() },
+            "cohesive_slice.box_width",
+        ),
+        (
+            CollapseConfig {
+                cohesive_slice: Some(CohesiveSlice { flow_time: (2.0, 1.0), ..cs }),
+                ..quick.clone()
+            },
+            "cohesive_slice.flow_time",
+        ),
+    ];
+    for (c, field) in cases {
+        let e = run_collapse(&m, &c, 1).unwrap_err().to_string();
+        assert!(e.starts_with(field), "{field}: {e}");
+    }
+}
+
 #[test]
 fn a_block_that_slid_ends_in_a_face_and_a_heap_does_not() {
     let (c, r) = synthetic_heap(40.0);
