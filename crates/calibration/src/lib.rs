@@ -40,7 +40,9 @@ pub use cache::{Cache, Lookup};
 pub use config::{AscentConfig, CalibrationConfig, FactorSpec, ScreeningConfig, SurfaceConfig, VerifyConfig};
 pub use error::CalibError;
 pub use parameter::Parameter;
-pub use pipeline::{calibrate, calibrate_with, fidelity_name, Optimum, Report, VerificationReport};
+pub use pipeline::{
+    calibrate, calibrate_verified_on, calibrate_with, fidelity_name, Optimum, Report, VerificationReport,
+};
 pub use record::RunRecord;
 pub use report_md::{write_atomic, write_furrow_report, write_report, ReportFiles};
 pub use run_spec::{RunSpec, Scenario, SyntheticAngle, UserEffectValue, RESULTS_VERSION};

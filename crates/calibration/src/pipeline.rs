@@ -60,8 +60,17 @@ pub struct Report {
     pub config: CalibrationConfig,
     /// Fidelity preset.
     pub fidelity: String,
-    /// The scenario (and its config) every run used.
+    /// The scenario (and its config) of the design runs (screening, ascent,
+    /// surface), and of the verification unless `verification_scenario`
+    /// says otherwise.
     pub scenario: Scenario,
+    /// The verification's scenario where it differs from `scenario`: at
+    /// `quick`, the collapse with its wider slice for cohesive soil
+    /// ([`scenarios::CollapseConfig::cohesive_slice`]), which the design
+    /// runs leave out to keep a campaign's time. Absent in reports written
+    /// before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verification_scenario: Option<Scenario>,
     /// Stage 1.
     pub screening: ScreeningReport,
     /// Stage 2.
@@ -138,9 +147,23 @@ pub fn fidelity_name(f: Fidelity) -> String {
 }
 
 /// Runs the calibration on the lateral-wall collapse at a fidelity preset.
+///
+/// The design runs use the preset without its wider slice for cohesive
+/// soil (`cohesive_slice`), the verification the preset itself: at
+/// `quick` a cohesive soil's design runs are the 25 mm slice (half the
+/// cost of the 50 mm one; with it the paper's campaign would take about
+/// twice its 15 min budget), and its verdict rests on the set-up that
+/// agrees with `paper` (`docs/collapse-fidelity.md`).
 pub fn calibrate(cfg: &CalibrationConfig, fidelity: Fidelity, runner: &Runner) -> Result<Report, CalibError> {
-    let scenario = Scenario::Collapse(CollapseConfig::preset(fidelity));
-    calibrate_with(cfg, scenario, &fidelity_name(fidelity), runner)
+    let verification = CollapseConfig::preset(fidelity);
+    let design = CollapseConfig { cohesive_slice: None, ..verification.clone() };
+    calibrate_verified_on(
+        cfg,
+        Scenario::Collapse(design),
+        Scenario::Collapse(verification),
+        &fidelity_name(fidelity),
+        runner,
+    )
 }
 
 /// Runs the calibration on any scenario that measures `angle_of_repose`
@@ -148,6 +171,17 @@ pub fn calibrate(cfg: &CalibrationConfig, fidelity: Fidelity, runner: &Runner) -
 pub fn calibrate_with(
     cfg: &CalibrationConfig,
     scenario: Scenario,
+    fid: &str,
+    runner: &Runner,
+) -> Result<Report, CalibError> {
+    calibrate_verified_on(cfg, scenario.clone(), scenario, fid, runner)
+}
+
+/// [`calibrate_with`] whose verification runs on its own scenario.
+pub fn calibrate_verified_on(
+    cfg: &CalibrationConfig,
+    scenario: Scenario,
+    verify_on: Scenario,
     fid: &str,
     runner: &Runner,
 ) -> Result<Report, CalibError> {
@@ -181,7 +215,7 @@ pub fn calibrate_with(
         .map(|s| {
             run_spec(
                 format!("verification seed {}", cfg.seed + 1000 + s as u64),
-                &scenario,
+                &verify_on,
                 &fid,
                 optimum.model.clone(),
                 cfg.seed + 1000 + s as u64,
@@ -225,6 +259,7 @@ pub fn calibrate_with(
         findings,
         config: cfg.clone(),
         fidelity: fid,
+        verification_scenario: (verify_on != scenario).then_some(verify_on),
         scenario,
         screening,
         ascent,

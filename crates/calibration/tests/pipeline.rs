@@ -167,3 +167,34 @@ fn an_unconfirmed_optimum_is_flagged() {
     let flagged = r.findings.iter().any(|f| f.starts_with("NOT CONFIRMED"));
     assert_eq!(flagged, (v.mean_deg - 53.0).abs() > tol, "{:?}", r.findings);
 }
+
+/// A verification on another scenario runs there, and only there: the
+/// design stages are those of the plain campaign, the verification angles
+/// the other truth's (here 10° higher everywhere), and the report names it.
+#[test]
+fn a_verification_on_its_own_scenario_runs_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let runner = Runner::new(Cache::open(dir.path()).unwrap(), 2, &Silent, None).unwrap();
+    let plain =
+        calibrate_with(&CalibrationConfig::default(), Scenario::Synthetic(truth()), "synthetic", &runner)
+            .unwrap();
+    let higher = SyntheticAngle { intercept: truth().intercept + 10.0, ..truth() };
+    let r = calibration::calibrate_verified_on(
+        &CalibrationConfig::default(),
+        Scenario::Synthetic(truth()),
+        Scenario::Synthetic(higher.clone()),
+        "synthetic",
+        &runner,
+    )
+    .unwrap();
+    // As JSON: the ANOVA tables hold NaN, which no value equals.
+    let json = |x: &Report| serde_json::to_value((&x.screening, &x.ascent, &x.surface, &x.optimum)).unwrap();
+    assert_eq!(json(&r), json(&plain));
+    assert_eq!(r.verification_scenario, Some(Scenario::Synthetic(higher)));
+    assert_eq!(plain.verification_scenario, None);
+    let shift = r.verification.mean_deg - plain.verification.mean_deg;
+    assert!((shift - 10.0).abs() < 3.0, "verification shifted by {shift}");
+    // Not written when the verification ran the design's scenario.
+    assert!(serde_json::to_value(&plain).unwrap().get("verification_scenario").is_none());
+    assert!(serde_json::to_value(&r).unwrap().get("verification_scenario").is_some());
+}
