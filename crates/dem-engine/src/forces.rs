@@ -17,9 +17,9 @@
 //! serially. Newton's third law holds exactly: j receives the negation of
 //! the very number i receives.
 
-use dem_contact::{evaluate, ContactGeometry, ContactHistory, ContactKinematics, ContactLaw, Vec3};
-use std::sync::Mutex;
+use std::sync::{Mutex, MutexGuard};
 
+use dem_contact::{evaluate, ContactGeometry, ContactHistory, ContactKinematics, ContactLaw, Vec3};
 use rayon::prelude::*;
 
 use crate::domain::Domain;
@@ -114,28 +114,27 @@ pub(crate) fn pair_forces<L: ContactLaw>(
     // partner j of row r lies in window (j − base) / b.
     let reach = nl.reach;
     let shift = b.trailing_zeros();
-    let run_block =
-        |k: usize, blk: &mut BlockRows, ws: &mut [std::sync::MutexGuard<'_, Window<'_>>]| -> u32 {
-            let base = k * b;
-            let rows = blk.start.len() - 1;
-            let mut touching = 0u32;
-            for r in 0..rows {
-                let i = base + r;
-                for e in blk.start[r] as usize..blk.start[r + 1] as usize {
-                    let j = blk.partner(i, e);
-                    if let Some(o) = pair_kernel(law, s, i, j, &mut blk.slot(e)) {
-                        ws[0].force[r] += o.f;
-                        ws[0].torque[r] += o.ti;
-                        let jr = j - base;
-                        let w = &mut ws[jr >> shift];
-                        w.force[jr & (b - 1)] -= o.f;
-                        w.torque[jr & (b - 1)] += o.tj;
-                        touching += 1;
-                    }
+    let run_block = |k: usize, blk: &mut BlockRows, ws: &mut [MutexGuard<'_, Window<'_>>]| -> u32 {
+        let base = k * b;
+        let rows = blk.start.len() - 1;
+        let mut touching = 0u32;
+        for r in 0..rows {
+            let i = base + r;
+            for e in blk.start[r] as usize..blk.start[r + 1] as usize {
+                let j = blk.partner(i, e);
+                if let Some(o) = pair_kernel(law, s, i, j, &mut blk.slot(e)) {
+                    ws[0].force[r] += o.f;
+                    ws[0].torque[r] += o.ti;
+                    let jr = j - base;
+                    let w = &mut ws[jr >> shift];
+                    w.force[jr & (b - 1)] -= o.f;
+                    w.torque[jr & (b - 1)] += o.tj;
+                    touching += 1;
                 }
             }
-            touching
-        };
+        }
+        touching
+    };
     contacts.resize(nb, 0);
     let priority: Vec<u64> = nl
         .blocks

@@ -83,6 +83,11 @@ impl Engine<'_> {
         match e.scenario {
             ScenarioKind::Collapse => {
                 let mut c = CollapseConfig::preset(self.fidelity);
+                // No wider slice for cohesive soil here: it switches on at a
+                // threshold of the surface energy, a step in the simulated
+                // observables that the fit's finite differences and the
+                // score tests' sensitivities must not straddle.
+                c.cohesive_slice = None;
                 if let Some(width) = e.conditions.box_width_mm.map(|w| w * 1e-3) {
                     let slice = c.represented_width.is_some();
                     if e.conditions.side_walls || (slice && width <= c.box_width) {
@@ -92,11 +97,8 @@ impl Engine<'_> {
                         c.periodic_width = false;
                         c.mirror_far_side = false;
                         c.represented_width = None;
-                        c.cohesive_slice = None;
                     } else if slice {
-                        // The preset's walled slice, standing for this box
-                        // (its wider slice for cohesive soil too, or the
-                        // box itself where that is no narrower).
+                        // The preset's walled slice, standing for this box.
                         c.represented_width = Some(width);
                     }
                 }

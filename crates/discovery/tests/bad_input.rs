@@ -150,9 +150,14 @@ fn side_walls_make_the_engine_simulate_the_walled_box() {
     assert_eq!(slice.represented_width, Some(0.05));
     assert_eq!((slice.box_width, slice.particles), (preset.box_width, preset.particles));
     assert!(slice.validate().is_ok());
+    // The preset's wider slice for cohesive soil is off here (a step in
+    // the observables at a threshold of the surface energy), in both.
+    assert!(preset.cohesive_slice.is_some());
+    assert_eq!(slice.cohesive_slice, None);
     let walled = collapse(&set(true));
     assert_eq!((walled.box_width, walled.represented_width), (0.05, None));
     assert_eq!(walled.particles, 2 * preset.particles);
+    assert_eq!(walled.cohesive_slice, None);
     assert!(walled.validate().is_ok());
 }
 
