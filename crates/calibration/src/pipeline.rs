@@ -152,7 +152,8 @@ pub fn fidelity_name(f: Fidelity) -> String {
 /// soil (`cohesive_slice`), the verification the preset itself: at
 /// `quick` a cohesive soil's design runs are the 25 mm slice (half the
 /// cost of the 50 mm one; with it the paper's campaign would take about
-/// twice its 15 min budget), and its verdict rests on the set-up that
+/// twice its 15 min budget, an estimate from the per-run cost), and its
+/// verdict rests on the set-up that
 /// agrees with `paper` (`docs/collapse-fidelity.md`).
 pub fn calibrate(cfg: &CalibrationConfig, fidelity: Fidelity, runner: &Runner) -> Result<Report, CalibError> {
     let verification = CollapseConfig::preset(fidelity);

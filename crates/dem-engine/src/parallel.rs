@@ -3,14 +3,15 @@
 //! * [`run_queue`]: independent tasks taken by the pool's threads one at a
 //!   time in a given order (longest first, say), so that a batch of unequal
 //!   tasks does not end waiting for a long one that started last. Used by
-//!   the calibration's batches of simulations.
+//!   the calibration's batches of simulations. A graph without
+//!   prerequisites.
 //! * [`run_graph`]: tasks with prerequisites, each started as soon as its
 //!   prerequisites have finished, the most important ready task first.
 //!   Used by the pair loop, whose odd blocks wait only for their two even
 //!   neighbours instead of for a barrier after all even blocks.
 
 use std::collections::BinaryHeap;
-use std::sync::atomic::{AtomicBool, AtomicU32, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 /// Runs every task with `run`, `workers` at a time (at most the number of
@@ -28,33 +29,15 @@ where
     R: Send,
     F: Fn(T) -> R + Sync,
 {
-    assert_eq!(order.len(), tasks.len(), "order must list every task once");
-    let slots: Vec<Mutex<Option<T>>> = tasks.into_iter().map(|t| Mutex::new(Some(t))).collect();
-    let results: Vec<Mutex<Option<R>>> = slots.iter().map(|_| Mutex::new(None)).collect();
-    let take = |i: usize| slots[i].lock().ok().and_then(|mut g| g.take()).expect("each task once");
-    let put = |i: usize, r: R| {
-        if let Ok(mut g) = results[i].lock() {
-            *g = Some(r);
-        }
-    };
-    let workers = workers.min(slots.len());
-    if workers <= 1 {
-        for &i in order {
-            put(i, run(take(i)));
-        }
-    } else {
-        let next = AtomicUsize::new(0);
-        rayon::scope(|s| {
-            for _ in 0..workers {
-                s.spawn(|_| loop {
-                    let q = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(&i) = order.get(q) else { break };
-                    put(i, run(take(i)));
-                });
-            }
-        });
+    let n = tasks.len();
+    assert_eq!(order.len(), n, "order must list every task once");
+    // The earlier in `order`, the higher the priority; no prerequisites.
+    let mut priority = vec![None; n];
+    for (q, &i) in order.iter().enumerate() {
+        assert!(i < n && priority[i].replace((n - q) as u64).is_none(), "order must list every task once");
     }
-    results.into_iter().map(|m| m.into_inner().ok().flatten().expect("every task ran")).collect()
+    let priority: Vec<u64> = priority.into_iter().map(|p| p.expect("a permutation")).collect();
+    run_graph(tasks, &priority, &vec![Vec::new(); n], workers, run)
 }
 
 /// Runs every task with `run`, `workers` at a time, where task `i` may
@@ -115,9 +98,20 @@ where
             }
         }
     } else {
-        let left: Vec<AtomicU32> = waiting.into_iter().map(AtomicU32::new).collect();
-        let ready = Mutex::new(heap);
-        let finished = AtomicUsize::new(0);
+        // The schedule's state, all under one lock: ready tasks, what each
+        // waiting task still waits for, how many were taken and are running.
+        struct State<H> {
+            ready: H,
+            left: Vec<u32>,
+            taken: usize,
+            running: usize,
+        }
+        enum Next {
+            Run(usize),
+            Wait,
+            Leave,
+        }
+        let state = Mutex::new(State { ready: heap, left: waiting, taken: 0, running: 0 });
         let stop = AtomicBool::new(false);
         // Sets `stop` if `run` unwinds, so that the others do not wait for
         // a task that will never finish.
@@ -129,37 +123,54 @@ where
                 }
             }
         }
+        let next = || {
+            let Ok(mut st) = state.lock() else { return Next::Leave };
+            if let Some((_, std::cmp::Reverse(i))) = st.ready.pop() {
+                st.taken += 1;
+                st.running += 1;
+                Next::Run(i)
+            } else if st.taken == n || st.running == 0 {
+                // Every task taken (the pool's thread is then free for other
+                // work, such as the parallel loops of a run still going), or
+                // nothing running that could make one ready: a cycle, which
+                // the results below report.
+                Next::Leave
+            } else {
+                Next::Wait
+            }
+        };
         rayon::scope(|s| {
             for _ in 0..workers {
                 s.spawn(|_| {
                     let mut idle = 0u32;
                     while !stop.load(Ordering::Acquire) {
-                        let next = ready.lock().ok().and_then(|mut h| h.pop());
-                        let Some((_, std::cmp::Reverse(i))) = next else {
-                            if finished.load(Ordering::Acquire) == n {
-                                break;
+                        let i = match next() {
+                            Next::Run(i) => i,
+                            Next::Leave => break,
+                            Next::Wait => {
+                                // Another worker runs a prerequisite.
+                                idle += 1;
+                                if idle < 64 {
+                                    std::hint::spin_loop();
+                                } else {
+                                    std::thread::yield_now();
+                                }
+                                continue;
                             }
-                            // Another worker runs a prerequisite: wait for it.
-                            idle += 1;
-                            if idle < 64 {
-                                std::hint::spin_loop();
-                            } else {
-                                std::thread::yield_now();
-                            }
-                            continue;
                         };
                         idle = 0;
                         let guard = StopOnUnwind(&stop);
                         put(i, run(take(i)));
                         drop(guard);
-                        for &d in &unlocks[i] {
-                            if left[d].fetch_sub(1, Ordering::AcqRel) == 1 {
-                                if let Ok(mut h) = ready.lock() {
-                                    h.push(key(d));
+                        if let Ok(mut st) = state.lock() {
+                            for &d in &unlocks[i] {
+                                st.left[d] -= 1;
+                                if st.left[d] == 0 {
+                                    st.ready.push(key(d));
                                 }
                             }
+                            st.running -= 1;
                         }
-                        finished.fetch_add(1, Ordering::AcqRel);
                     }
                 });
             }
@@ -227,6 +238,16 @@ mod tests {
     #[should_panic(expected = "every task ran")]
     fn a_cycle_is_refused() {
         run_graph(vec![0, 1], &[0, 0], &[vec![1], vec![0]], 1, |t: i32| t);
+    }
+
+    #[test]
+    #[should_panic(expected = "every task ran")]
+    fn a_cycle_is_refused_on_several_threads_too() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        // 0 and 1 run; 2 and 3 wait for each other.
+        pool.install(|| {
+            run_graph(vec![0, 1, 2, 3], &[0; 4], &[vec![], vec![], vec![3], vec![2]], 2, |t: i32| t)
+        });
     }
 
     #[test]
