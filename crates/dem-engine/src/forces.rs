@@ -195,7 +195,7 @@ struct Window<'a> {
 /// top full one while their neighbour entries were within 4 % of each
 /// other. Traced there (session 12, 2 threads, share of the pair loop's
 /// time the threads were busy): two phases with a barrier, 8 blocks, 86 %;
-/// this order, 8 blocks (R = 1) 90-92 %, 16 blocks (R = 2) 97 %, 32 blocks
+/// this order, 8 blocks (R = 1) 90-92 %, 16 blocks (R = 2) 94-97 %, 32 blocks
 /// (R = 4) 96 %.
 fn block_order(nb: usize, reach: usize) -> Vec<Vec<usize>> {
     let c = reach + 1;

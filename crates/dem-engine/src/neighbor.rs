@@ -610,7 +610,7 @@ fn split_cover(cover: usize, n: usize, min_block: usize) -> (usize, usize) {
 /// more threads can share its tasks evenly: 16. On the 8 000 particle bed
 /// (pair spans up to 1 024 indices) one block of 1 024 per reach gave
 /// 8 blocks and its two threads were busy 90-92 % of the pair loop's time,
-/// blocks of 512 reaching two blocks 97 %, blocks of 256 reaching four
+/// blocks of 512 reaching two blocks 94-97 %, blocks of 256 reaching four
 /// 96 % (traced, session 12).
 pub const TARGET_BLOCKS: usize = 16;
 
