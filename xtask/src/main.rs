@@ -4,6 +4,7 @@
 mod bench_bed;
 mod calibrate;
 mod collapse;
+mod compression;
 mod discover_cmd;
 mod fidelity;
 mod paper_check;
@@ -38,6 +39,8 @@ enum Command {
     Collapse(collapse::Collapse),
     /// Run the direct shear test once; prints friction angle and cohesion.
     Shear(shear::Shear),
+    /// Run the confined compression test once; prints loading and rebound strains.
+    Compression(compression::Compression),
     /// Simulate every experiment of a measurement set with a model and
     /// compare: residuals, z-scores, χ²/dof, plots.
     Compare(discover_cmd::ModelData),
@@ -62,6 +65,7 @@ fn main() -> anyhow::Result<()> {
         Command::PaperCheck(args) => paper_check::run(args),
         Command::Collapse(args) => collapse::run(args),
         Command::Shear(args) => shear::run(args),
+        Command::Compression(args) => compression::run(args),
         Command::Compare(args) => discover_cmd::compare(args),
         Command::Fit(args) => discover_cmd::fit(args),
         Command::Diagnose(args) => discover_cmd::diagnose(args),

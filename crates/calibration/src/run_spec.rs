@@ -3,8 +3,8 @@
 
 use dem_contact::ContactLaw;
 use scenarios::{
-    run_collapse_with, run_furrow_with, run_shear_with, CollapseConfig, FurrowConfig, Observables,
-    Provenance, ShearConfig, SoilModel,
+    run_collapse_with, run_compression_with, run_furrow_with, run_shear_with, CollapseConfig,
+    CompressionConfig, FurrowConfig, Observables, Provenance, ShearConfig, SoilModel,
 };
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -43,6 +43,8 @@ pub enum Scenario {
     Furrow(FurrowConfig),
     /// The direct shear test.
     Shear(ShearConfig),
+    /// The confined compression test.
+    Compression(CompressionConfig),
     /// A closed-form angle of repose (see [`SyntheticAngle`]): tests the
     /// pipeline's statistics and bookkeeping in milliseconds.
     Synthetic(SyntheticAngle),
@@ -144,6 +146,7 @@ impl RunSpec {
             Scenario::Collapse(c) => (c.particles, c.particle_radius),
             Scenario::Furrow(c) => (c.particles, c.particle_radius),
             Scenario::Shear(c) => (c.particles, c.particle_radius),
+            Scenario::Compression(c) => (c.particles, c.particle_radius),
             Scenario::Synthetic(_) => return 0.0,
         };
         let dt = dem_contact::rayleigh_time_step(&self.model.soil, radius).unwrap_or(0.0);
@@ -174,6 +177,9 @@ impl RunSpec {
             Scenario::Collapse(c) => run_collapse_with(&self.model, extra, c, self.seed).map_err(wrap)?,
             Scenario::Furrow(c) => run_furrow_with(&self.model, extra, c, self.seed).map_err(wrap)?,
             Scenario::Shear(c) => run_shear_with(&self.model, extra, c, self.seed).map_err(wrap)?,
+            Scenario::Compression(c) => {
+                run_compression_with(&self.model, extra, c, self.seed).map_err(wrap)?
+            }
             Scenario::Synthetic(a) => a.run(&self.model, self.seed),
         };
         obs.provenance.fidelity = self.fidelity.clone();

@@ -30,6 +30,12 @@ impl Material {
         Self { shear_modulus: 2.0e6, poisson_ratio: 0.3, density: 1180.0 }
     }
 
+    /// Structural steel (the ring, floor and lid of an oedometer): G = 79 GPa,
+    /// ν = 0.3, ρ = 7850 kg/m³.
+    pub fn steel() -> Self {
+        Self { shear_modulus: 7.9e10, poisson_ratio: 0.3, density: 7850.0 }
+    }
+
     /// Young's modulus `E = 2G(1 + ν)` in Pa.
     pub fn youngs_modulus(&self) -> f64 {
         2.0 * self.shear_modulus * (1.0 + self.poisson_ratio)

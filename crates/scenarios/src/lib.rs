@@ -12,7 +12,8 @@
 //! of repose depends on how it is measured as much as on the soil.
 //!
 //! Scenarios: the lateral-wall collapse ([`run_collapse`]), the soil-bin
-//! furrow ([`run_furrow`]) and the direct shear test ([`run_shear`]), with
+//! furrow ([`run_furrow`]), the direct shear test ([`run_shear`]) and the
+//! confined compression test ([`run_compression`]), with
 //! their measurements: the heap's slope
 //! (`surface.rs`), furrow width and depth from a cross-section
 //! ([`measure_section`], the paper's Fig. 10 and Eq. 8), and the
@@ -20,15 +21,18 @@
 
 mod checks;
 mod collapse;
+mod compression;
 mod furrow;
 mod furrow_section;
 mod mohr_coulomb;
 mod observables;
+mod sample_cell;
 mod shear;
 mod soil;
 mod surface;
 
 pub use collapse::{run_collapse, run_collapse_with, CohesiveSlice, CollapseConfig, Fidelity, Release};
+pub use compression::{run_compression, run_compression_with, CompressionConfig};
 pub use furrow::{opener_mesh, run_furrow, run_furrow_with, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};

@@ -33,18 +33,17 @@
 //! number `I = γ̇ d √(ρ/σ)` with the
 //! shear-band thickness taken as ten diameters (quasi-static below 10⁻³).
 
-use dem_contact::{ContactLaw, PairCoefficients, Vec3};
-use dem_engine::insertion::{FillTarget, RandomFill};
+use dem_contact::{ContactLaw, Vec3};
 use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
-use dem_engine::walls::{TriMesh, WallShape};
-use dem_engine::{Domain, Region, SimConfig, Simulation, Wall, WallMotion};
+use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, soil_sizes};
+use crate::checks::bad;
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::soil::{SoilModel, SOIL, WALL};
+use crate::sample_cell::{prepare, switch_on, Cell, Sample, Servo};
+use crate::soil::SoilModel;
 use crate::ScenarioError;
 
 /// The direct shear set-up (SI units).
@@ -210,22 +209,6 @@ impl ShearConfig {
     }
 }
 
-/// A ring of `n` flat facets, inner radius `radius` at the vertices, from
-/// z0 to z1, centred on (cx, cy).
-fn ring(radius: f64, z0: f64, z1: f64, n: usize, cx: f64, cy: f64) -> Result<TriMesh, ScenarioError> {
-    let p = |k: usize, z: f64| {
-        let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-        Vec3::new(cx + radius * a.cos(), cy + radius * a.sin(), z)
-    };
-    let mut tris = Vec::with_capacity(2 * n);
-    for k in 0..n {
-        let (a0, a1, b0, b1) = (p(k, z0), p(k + 1, z0), p(k, z1), p(k + 1, z1));
-        tris.push([a0, a1, b1]);
-        tris.push([a0, b1, b0]);
-    }
-    Ok(TriMesh::from_triangles("ring", &tris)?)
-}
-
 /// Contact area of two circles of radius `r` offset by `d`.
 pub fn overlap_area(r: f64, d: f64) -> f64 {
     let t = (d / (2.0 * r)).clamp(0.0, 1.0).acos();
@@ -250,92 +233,28 @@ fn shear_one<X: ContactLaw + Copy>(
     target: f64,
     seed: u64,
 ) -> Result<Stage, ScenarioError> {
-    let (rad, h, r) = (0.5 * cfg.diameter, cfg.height, cfg.particle_radius);
-    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-    // Fill a square prism around the cylinder at a packing of 0.3 and keep
-    // the particles inside the circle.
-    let in_box = (cfg.particles as f64 * 4.0 / std::f64::consts::PI).ceil() as usize;
-    let fill_h = (in_box as f64 * v / (0.3 * cfg.diameter * cfg.diameter)).max(2.0 * h);
-    let top = fill_h + 0.01;
-    let margin = cfg.shear_displacement + 0.01;
-    let domain = Domain {
-        min: [-rad - 0.01, -rad - 0.01, -0.01],
-        max: [rad + margin, rad + 0.01, top + 0.01],
-        periodic: [false; 3],
+    let rad = 0.5 * cfg.diameter;
+    let cell = Cell {
+        diameter: cfg.diameter,
+        height: cfg.height,
+        facets: cfg.facets,
+        particle_radius: cfg.particle_radius,
+        particles: cfg.particles,
+        travel: cfg.shear_displacement,
+        settle: cfg.settle,
+        settle_max_time: cfg.settle_max_time,
+        time_step: cfg.time_step,
     };
-    let config = SimConfig { domain, time_step: cfg.time_step, ..SimConfig::default() };
-    // Nothing to switch on without surface energy: the run is the fill's.
-    let cohesive = model.soil_soil.surface_energy > 0.0 || model.soil_wall.surface_energy > 0.0;
-    let from = if cohesive { cfg.cohesion_from } else { CohesionFrom::Fill };
-    let table = if from == CohesionFrom::Fill {
-        model.table()?
-    } else {
-        // Prepared dry: no surface energy until it is switched on.
-        SoilModel {
-            soil_soil: PairCoefficients { surface_energy: 0.0, ..model.soil_soil },
-            soil_wall: PairCoefficients { surface_energy: 0.0, ..model.soil_wall },
-            ..model.clone()
-        }
-        .table()?
-    };
-    let mut sim = Simulation::new(config, (model.laws, extra), table)?;
-    let switch_on = |sim: &mut Simulation<_>| -> Result<(), ScenarioError> {
-        sim.set_pair(SOIL, SOIL, model.soil_soil)?;
-        sim.set_pair(SOIL, WALL, model.soil_wall)?;
-        Ok(())
-    };
-    let fill = RandomFill {
-        region: Region { min: [-rad, -rad, 0.0], max: [rad, rad, fill_h] },
-        sizes: soil_sizes(r, model.radius_spread),
-        material: SOIL,
-        target: FillTarget::Count(in_box),
-        seed,
-        max_attempts: 400_000,
-    };
-    let mut specs = fill.generate()?;
-    specs.retain(|s| s.position.x.hypot(s.position.y) <= rad - 1.05 * r);
-    specs.truncate(cfg.particles);
-    sim.add_particles(&specs)?;
-    let floor = sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
-    let lower =
-        sim.add_wall(Wall::mesh("lower ring", ring(rad, -0.002, 0.5 * h, cfg.facets, 0.0, 0.0)?, WALL))?;
-    let upper =
-        sim.add_wall(Wall::mesh("upper ring", ring(rad, 0.5 * h, top, cfg.facets, 0.0, 0.0)?, WALL))?;
-    let lid = sim.add_wall(Wall::plane("lid", Vec3::new(0.0, 0.0, top), -Vec3::z(), WALL))?;
-    cfg.settle.run_until_settled(&mut sim, 100, 0.05, cfg.settle_max_time)?;
-    if from == CohesionFrom::Settled {
-        switch_on(&mut sim)?;
-    }
-    // Bring the lid down to the highest particle top, then servo.
-    let p = sim.particles();
-    let z_top = p.position.iter().zip(&p.radius).map(|(x, r)| x.z + r).fold(0.0, f64::max);
-    set_lid(&mut sim, lid, z_top + 0.1 * r);
-    let dt = sim.time_step() * cfg.control_every as f64;
-    let servo = |sim: &mut Simulation<_>, area: f64| -> f64 {
-        let sigma = sim.wall_loads()[lid].force.z.abs() / area;
-        let e = ((sigma - target) / target).clamp(-1.0, 1.0);
-        let z = lid_height(sim, lid) + cfg.servo_speed * e * dt;
-        set_lid(sim, lid, z);
-        sigma
-    };
+    let Sample { mut sim, floor, lower, upper, lid, cohesion_pending } =
+        prepare(model, extra, &cell, cfg.cohesion_from, seed)?;
+    let servo =
+        Servo { speed: cfg.servo_speed, tolerance: cfg.servo_tolerance, control_every: cfg.control_every };
     let area0 = std::f64::consts::PI * rad * rad;
-    let consolidate = |sim: &mut Simulation<_>| -> Result<bool, ScenarioError> {
-        let t_end = sim.time() + cfg.consolidation_max_time;
-        let mut steady = 0;
-        while sim.time() < t_end {
-            sim.run(cfg.control_every)?;
-            let sigma = servo(sim, area0);
-            steady = if ((sigma - target) / target).abs() < cfg.servo_tolerance { steady + 1 } else { 0 };
-            if steady >= 20 {
-                return Ok(true);
-            }
-        }
-        Ok(false)
-    };
-    let mut consolidated = consolidate(&mut sim)?;
-    if from == CohesionFrom::Consolidated {
-        switch_on(&mut sim)?;
-        consolidated = consolidate(&mut sim)? && consolidated;
+    let mut consolidated = servo.hold(&mut sim, lid, area0, target, cfg.consolidation_max_time)?.reached;
+    if cohesion_pending {
+        switch_on(&mut sim, model)?;
+        consolidated =
+            servo.hold(&mut sim, lid, area0, target, cfg.consolidation_max_time)?.reached && consolidated;
     }
     // Shear: the lower ring and the floor move along +x.
     let t0 = sim.time();
@@ -355,7 +274,7 @@ fn shear_one<X: ContactLaw + Copy>(
         sim.run(cfg.control_every)?;
         let d = cfg.shear_speed * (sim.time() - t0);
         let area = overlap_area(rad, d);
-        let sigma = servo(&mut sim, area);
+        let sigma = servo.update(&mut sim, lid, area, target);
         errors.push(((sigma - target) / target).abs());
         let loads = sim.wall_loads();
         let fx = loads[upper].force.x + loads[lid].force.x;
@@ -369,19 +288,6 @@ fn shear_one<X: ContactLaw + Copy>(
     let overlap = overlaps.iter().sum::<f64>() / overlaps.len().max(1) as f64;
     let stress_error = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
     Ok(Stage { normal: target, peak, displacement: disp, shear: tau, overlap, consolidated, stress_error })
-}
-
-fn lid_height<L: dem_contact::ContactLaw>(sim: &Simulation<L>, lid: usize) -> f64 {
-    match &sim.walls()[lid].shape {
-        WallShape::Plane(p) => p.point.z,
-        WallShape::Mesh(_) => unreachable!("the lid is a plane"),
-    }
-}
-
-fn set_lid<L: dem_contact::ContactLaw>(sim: &mut Simulation<L>, lid: usize, z: f64) {
-    if let WallShape::Plane(p) = &mut sim.wall_mut(lid).shape {
-        p.point.z = z;
-    }
 }
 
 /// Runs the shear test at every normal stress and fits Mohr-Coulomb.

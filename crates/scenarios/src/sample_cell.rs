@@ -1,0 +1,241 @@
+//! The cylindrical sample cell that the direct shear and the confined
+//! compression tests share: two rings (triangle-mesh prisms meeting at
+//! mid-height without a gap) on a floor plane, filled by the factory and
+//! settled under gravity, and a lid plane held at a normal stress by a
+//! servo.
+//!
+//! Preparation: the factory fills a square prism around the rings at a
+//! packing of 0.3 and the particles outside the circle are left out; the
+//! soil settles; the lid comes down to the highest particle top. The servo
+//! moves the lid by `v = v_max · clamp((σ − σ_target) / σ_target, −1, 1)`
+//! each control step (a plane displaced in place, so it carries no
+//! velocity into the contact damping); a hold ends once the stress has
+//! stayed within the tolerance of the target for [`STEADY_STEPS`] control
+//! steps.
+
+use dem_contact::{ContactLaw, PairCoefficients, Vec3};
+use dem_engine::insertion::{FillTarget, RandomFill};
+use dem_engine::observe::SettleDetector;
+use dem_engine::walls::{TriMesh, WallShape};
+use dem_engine::{Domain, Region, SimConfig, Simulation, Wall};
+
+use crate::checks::soil_sizes;
+use crate::shear::CohesionFrom;
+use crate::soil::{SoilModel, SOIL, WALL};
+use crate::ScenarioError;
+
+/// Control steps within the tolerance that end a hold.
+pub(crate) const STEADY_STEPS: usize = 20;
+
+/// The cell's geometry and how its sample is prepared (SI units).
+pub(crate) struct Cell {
+    /// Inner diameter (m).
+    pub diameter: f64,
+    /// Sample height, both rings together (m).
+    pub height: f64,
+    /// Sides of the polygon approximating each ring.
+    pub facets: usize,
+    /// Particle radius (m).
+    pub particle_radius: f64,
+    /// Particles in the sample.
+    pub particles: usize,
+    /// Room left along +x for the lower ring to move into (m).
+    pub travel: f64,
+    /// Settle detector after filling.
+    pub settle: SettleDetector,
+    /// Longest settling after filling (s).
+    pub settle_max_time: f64,
+    /// Time step (s); `None`: 20 % of the Rayleigh step.
+    pub time_step: Option<f64>,
+}
+
+/// A prepared sample and the indices of its walls.
+pub(crate) struct Sample<L: ContactLaw> {
+    pub sim: Simulation<L>,
+    pub floor: usize,
+    pub lower: usize,
+    pub upper: usize,
+    pub lid: usize,
+    /// Whether the model's cohesion is still to be switched on once the
+    /// sample is consolidated (see [`switch_on`]).
+    pub cohesion_pending: bool,
+}
+
+/// How the lid follows a target stress.
+#[derive(Clone, Copy)]
+pub(crate) struct Servo {
+    /// Largest lid speed (m/s).
+    pub speed: f64,
+    /// Relative stress error that counts as on target.
+    pub tolerance: f64,
+    /// Steps between servo updates.
+    pub control_every: u64,
+}
+
+/// The end of a hold at a target stress.
+pub(crate) struct Hold {
+    /// The stress stayed on target for [`STEADY_STEPS`] control steps.
+    pub reached: bool,
+    /// Mean lid height over those control steps (m; over the last control
+    /// steps on target, or the last height, when not reached).
+    pub height: f64,
+}
+
+/// A ring of `n` flat facets, inner radius `radius` at the vertices, from
+/// z0 to z1, centred on the z axis.
+fn ring(radius: f64, z0: f64, z1: f64, n: usize) -> Result<TriMesh, ScenarioError> {
+    let p = |k: usize, z: f64| {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+        Vec3::new(radius * a.cos(), radius * a.sin(), z)
+    };
+    let mut tris = Vec::with_capacity(2 * n);
+    for k in 0..n {
+        let (a0, a1, b0, b1) = (p(k, z0), p(k + 1, z0), p(k, z1), p(k + 1, z1));
+        tris.push([a0, a1, b1]);
+        tris.push([a0, b1, b0]);
+    }
+    Ok(TriMesh::from_triangles("ring", &tris)?)
+}
+
+/// Fills and settles a sample of `model` (with a further law `extra`
+/// stacked after the model's own) and seats the lid on it. With `from` other
+/// than [`CohesionFrom::Fill`] and a cohesive model, the sample is prepared
+/// without surface energy; [`CohesionFrom::Settled`] switches it on here.
+pub(crate) fn prepare<X: ContactLaw + Copy>(
+    model: &SoilModel,
+    extra: X,
+    cell: &Cell,
+    from: CohesionFrom,
+    seed: u64,
+) -> Result<Sample<(dem_contact::HertzMindlinJkr, X)>, ScenarioError> {
+    let (rad, h, r) = (0.5 * cell.diameter, cell.height, cell.particle_radius);
+    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    // Fill a square prism around the cylinder at a packing of 0.3 and keep
+    // the particles inside the circle.
+    let in_box = (cell.particles as f64 * 4.0 / std::f64::consts::PI).ceil() as usize;
+    let fill_h = (in_box as f64 * v / (0.3 * cell.diameter * cell.diameter)).max(2.0 * h);
+    let top = fill_h + 0.01;
+    let margin = cell.travel + 0.01;
+    let domain = Domain {
+        min: [-rad - 0.01, -rad - 0.01, -0.01],
+        max: [rad + margin, rad + 0.01, top + 0.01],
+        periodic: [false; 3],
+    };
+    let config = SimConfig { domain, time_step: cell.time_step, ..SimConfig::default() };
+    // Nothing to switch on without surface energy: the run is the fill's.
+    let cohesive = model.soil_soil.surface_energy > 0.0 || model.soil_wall.surface_energy > 0.0;
+    let from = if cohesive { from } else { CohesionFrom::Fill };
+    let table = if from == CohesionFrom::Fill {
+        model.table()?
+    } else {
+        // Prepared dry: no surface energy until it is switched on.
+        SoilModel {
+            soil_soil: PairCoefficients { surface_energy: 0.0, ..model.soil_soil },
+            soil_wall: PairCoefficients { surface_energy: 0.0, ..model.soil_wall },
+            ..model.clone()
+        }
+        .table()?
+    };
+    let mut sim = Simulation::new(config, (model.laws, extra), table)?;
+    let fill = RandomFill {
+        region: Region { min: [-rad, -rad, 0.0], max: [rad, rad, fill_h] },
+        sizes: soil_sizes(r, model.radius_spread),
+        material: SOIL,
+        target: FillTarget::Count(in_box),
+        seed,
+        max_attempts: 400_000,
+    };
+    let mut specs = fill.generate()?;
+    specs.retain(|s| s.position.x.hypot(s.position.y) <= rad - 1.05 * r);
+    specs.truncate(cell.particles);
+    sim.add_particles(&specs)?;
+    let floor = sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
+    let lower = sim.add_wall(Wall::mesh("lower ring", ring(rad, -0.002, 0.5 * h, cell.facets)?, WALL))?;
+    let upper = sim.add_wall(Wall::mesh("upper ring", ring(rad, 0.5 * h, top, cell.facets)?, WALL))?;
+    let lid = sim.add_wall(Wall::plane("lid", Vec3::new(0.0, 0.0, top), -Vec3::z(), WALL))?;
+    cell.settle.run_until_settled(&mut sim, 100, 0.05, cell.settle_max_time)?;
+    if from == CohesionFrom::Settled {
+        switch_on(&mut sim, model)?;
+    }
+    // Bring the lid down to the highest particle top.
+    let p = sim.particles();
+    let z_top = p.position.iter().zip(&p.radius).map(|(x, r)| x.z + r).fold(0.0, f64::max);
+    set_lid(&mut sim, lid, z_top + 0.1 * r);
+    Ok(Sample { sim, floor, lower, upper, lid, cohesion_pending: from == CohesionFrom::Consolidated })
+}
+
+/// Gives the soil-soil and soil-wall pairs the model's coefficients (its
+/// surface energy included).
+pub(crate) fn switch_on<L: ContactLaw>(
+    sim: &mut Simulation<L>,
+    model: &SoilModel,
+) -> Result<(), ScenarioError> {
+    sim.set_pair(SOIL, SOIL, model.soil_soil)?;
+    sim.set_pair(SOIL, WALL, model.soil_wall)?;
+    Ok(())
+}
+
+/// The height of the lid plane (m).
+pub(crate) fn lid_height<L: ContactLaw>(sim: &Simulation<L>, lid: usize) -> f64 {
+    match &sim.walls()[lid].shape {
+        WallShape::Plane(p) => p.point.z,
+        WallShape::Mesh(_) => unreachable!("the lid is a plane"),
+    }
+}
+
+fn set_lid<L: ContactLaw>(sim: &mut Simulation<L>, lid: usize, z: f64) {
+    if let WallShape::Plane(p) = &mut sim.wall_mut(lid).shape {
+        p.point.z = z;
+    }
+}
+
+impl Servo {
+    /// One control update after `control_every` steps: reads the lid's
+    /// normal stress over `area`, moves the lid toward `target` and returns
+    /// the stress read.
+    pub(crate) fn update<L: ContactLaw>(
+        &self,
+        sim: &mut Simulation<L>,
+        lid: usize,
+        area: f64,
+        target: f64,
+    ) -> f64 {
+        let dt = sim.time_step() * self.control_every as f64;
+        let sigma = sim.wall_loads()[lid].force.z.abs() / area;
+        let e = ((sigma - target) / target).clamp(-1.0, 1.0);
+        let z = lid_height(sim, lid) + self.speed * e * dt;
+        set_lid(sim, lid, z);
+        sigma
+    }
+
+    /// Runs and servos until the stress over `area` has stayed within the
+    /// tolerance of `target` for [`STEADY_STEPS`] control steps, or for at
+    /// most `max_time`.
+    pub(crate) fn hold<L: ContactLaw>(
+        &self,
+        sim: &mut Simulation<L>,
+        lid: usize,
+        area: f64,
+        target: f64,
+        max_time: f64,
+    ) -> Result<Hold, ScenarioError> {
+        let t_end = sim.time() + max_time;
+        let (mut steady, mut sum) = (0, 0.0);
+        while sim.time() < t_end {
+            sim.run(self.control_every)?;
+            let z = lid_height(sim, lid);
+            let sigma = self.update(sim, lid, area, target);
+            if ((sigma - target) / target).abs() < self.tolerance {
+                steady += 1;
+                sum += z;
+            } else {
+                (steady, sum) = (0, 0.0);
+            }
+            if steady >= STEADY_STEPS {
+                return Ok(Hold { reached: true, height: sum / steady as f64 });
+            }
+        }
+        let height = if steady > 0 { sum / steady as f64 } else { lid_height(sim, lid) };
+        Ok(Hold { reached: false, height })
+    }
+}
