@@ -15,6 +15,8 @@ pub enum ScenarioKind {
     Shear,
     /// Soil-bin furrow.
     Furrow,
+    /// Confined (oedometer) compression, loading and unloading.
+    Compression,
 }
 
 impl ScenarioKind {
@@ -24,6 +26,7 @@ impl ScenarioKind {
             ScenarioKind::Collapse => "collapse",
             ScenarioKind::Shear => "shear",
             ScenarioKind::Furrow => "furrow",
+            ScenarioKind::Compression => "compression",
         }
     }
 }
@@ -94,12 +97,20 @@ const FURROW: &[ObservableInfo] = &[
     profile("section_4", "m", "m", "furrow cross-section at the fourth station"),
 ];
 
+const COMPRESSION: &[ObservableInfo] = &[
+    scalar("max_loading_strain", "", "vertical strain at the highest stress, from the seated height"),
+    scalar("rebound_strain", "", "strain recovered on unloading to the seating stress"),
+    scalar("rebound_ratio", "", "recovered share of the largest compression"),
+    profile("loading_strain", "Pa", "", "vertical strain versus the stress of each loading stage"),
+];
+
 /// The observables of a scenario.
 pub fn observables(kind: ScenarioKind) -> &'static [ObservableInfo] {
     match kind {
         ScenarioKind::Collapse => COLLAPSE,
         ScenarioKind::Shear => SHEAR,
         ScenarioKind::Furrow => FURROW,
+        ScenarioKind::Compression => COMPRESSION,
     }
 }
 

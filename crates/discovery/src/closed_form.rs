@@ -25,7 +25,14 @@
 //!   the shear box (+0.25s on tan φ there);
 //! * plasticity (λ_p) dissipates: shorter run-out, a furrow that keeps its
 //!   shape (deeper), more draught, and friction growing with stress;
-//! * restitution lengthens the run-out; the shear modulus barely matters.
+//! * in confined compression the strain is a Hertzian elastic part,
+//!   1.5(σ/E*)^{2/3} with E* = G/(1 − ν), ν = 0.2, and a rearrangement
+//!   part, 2 %·σ/(σ + 20 kPa)·(1 − 0.6 tan φ), less where cohesion holds
+//!   the packing; plasticity gives back only (1 − λ_p) of the elastic part
+//!   on unloading (and adds 0.3λ_p of it on loading), friction and
+//!   cohesion barely change the rebound;
+//! * restitution lengthens the run-out; the shear modulus barely matters
+//!   outside the compression test.
 
 use seeded_rng::Rng;
 use serde::{Deserialize, Serialize};
@@ -69,6 +76,7 @@ struct Bulk {
     rolling: f64,
     restitution: f64,
     stiff: f64,
+    modulus: f64,
 }
 
 const G: f64 = 9.81;
@@ -94,6 +102,7 @@ impl Bulk {
             rolling: mr,
             restitution: g("restitution"),
             stiff: (g("shear_modulus").max(1e3) / 5e7).log10(),
+            modulus: g("shear_modulus").max(1e3),
         }
     }
 
@@ -105,6 +114,16 @@ impl Bulk {
         let tan = self.tan_phi + 0.25 * self.plastic * sigma / 2e5 + 0.05 * self.wall + 0.01 * self.stiff;
         self.cohesion(sigma) + sigma * tan
     }
+}
+
+/// Confined compression: the elastic and the rearrangement strain at σ.
+fn compression_strain(b: &Bulk, sigma: f64) -> (f64, f64) {
+    let e_star = b.modulus / (1.0 - 0.2);
+    let elastic = 1.5 * (sigma / e_star).powf(2.0 / 3.0);
+    let held = 1.0 + b.cohesion(sigma) / sigma.max(1.0);
+    let rearranged = 0.02 * sigma / (sigma + 2e4) * (1.0 - 0.6 * b.tan_phi).max(0.05) / held
+        * (1.0 - 2.0 * (b.packing - 0.6));
+    (elastic, rearranged)
 }
 
 /// A heap: crest height, slope, the exponent of its shape.
@@ -196,6 +215,34 @@ impl ClosedForm {
                     "cohesion" => fit().1,
                     "cohesion_force" => fit().1 * std::f64::consts::PI * 0.0309 * 0.0309,
                     _ => b.shear_peak(x),
+                }
+            }
+            ScenarioKind::Compression => {
+                let stresses: Vec<f64> = e
+                    .conditions
+                    .normal_stresses_kpa
+                    .clone()
+                    .unwrap_or_else(|| vec![50.0, 100.0, 200.0, 400.0])
+                    .iter()
+                    .map(|s| s * 1e3)
+                    .collect();
+                let seat = 0.25 * stresses.iter().copied().fold(f64::INFINITY, f64::min);
+                let top = stresses.iter().copied().fold(0.0, f64::max);
+                let loading = |s: f64| {
+                    let (el, re) = compression_strain(b, s);
+                    let (el0, re0) = compression_strain(b, seat);
+                    (el - el0) * (1.0 + 0.3 * b.plastic) + (re - re0)
+                };
+                let rebound = {
+                    let (el, _) = compression_strain(b, top);
+                    let (el0, _) = compression_strain(b, seat);
+                    (el - el0) * (1.0 - b.plastic.min(1.0))
+                };
+                match name {
+                    "max_loading_strain" => loading(top),
+                    "rebound_strain" => rebound,
+                    "rebound_ratio" => rebound / loading(top),
+                    _ => loading(x),
                 }
             }
             ScenarioKind::Furrow => {

@@ -46,7 +46,9 @@ pub struct Experiment {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Conditions {
-    /// Shear: the normal stresses of the tests (kPa; applied).
+    /// Shear: the normal stresses of the tests; compression: the loading
+    /// stages, increasing, the sample seated at a quarter of the lowest
+    /// (kPa; applied).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub normal_stresses_kpa: Option<Vec<f64>>,
     /// Furrow: opener speed (m/s; applied).
@@ -341,7 +343,9 @@ impl Conditions {
                 Ok(())
             }
         };
-        only("normal_stresses_kpa", self.normal_stresses_kpa.is_some(), ScenarioKind::Shear)?;
+        if kind != ScenarioKind::Compression {
+            only("normal_stresses_kpa", self.normal_stresses_kpa.is_some(), ScenarioKind::Shear)?;
+        }
         only("opener_speed", self.opener_speed.is_some(), ScenarioKind::Furrow)?;
         only("furrow_depth_mm", self.furrow_depth_mm.is_some(), ScenarioKind::Furrow)?;
         only("box_width_mm", self.box_width_mm.is_some(), ScenarioKind::Collapse)?;
@@ -359,6 +363,13 @@ impl Conditions {
                     file,
                     format!("{at} / conditions / normal_stresses_kpa"),
                     "needs positive stresses",
+                );
+            }
+            if kind == ScenarioKind::Compression && s.windows(2).any(|w| w[1] <= w[0]) {
+                return invalid(
+                    file,
+                    format!("{at} / conditions / normal_stresses_kpa"),
+                    "loading stages must increase",
                 );
             }
         }

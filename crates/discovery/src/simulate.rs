@@ -4,7 +4,7 @@
 //! scatter of every observation of a measurement set.
 
 use calibration::{fidelity_name, CalibError, RunSpec, Runner, Scenario, UserEffectValue};
-use scenarios::{CollapseConfig, Fidelity, FurrowConfig, Observables, ShearConfig};
+use scenarios::{CollapseConfig, CompressionConfig, Fidelity, FurrowConfig, Observables, ShearConfig};
 
 use crate::catalog::ScenarioKind;
 use crate::closed_form::ClosedForm;
@@ -32,11 +32,26 @@ pub trait Simulator: Sync {
         seeds: &[u64],
         stage: &str,
     ) -> Result<Batch, DiscoveryError>;
+
+    /// Whether each point's simulated values carry scatter of their own:
+    /// a chaotic simulation, in which nearby points decorrelate even with
+    /// the same seeds, so that χ² is rugged on the scale of a standard
+    /// error and [`crate::fit`] ends with response-surface refinement
+    /// (`refine.rs`). Default: true. The closed-form surrogate says false:
+    /// its scatter depends on the seed alone (common random numbers hold
+    /// exactly) and its χ² is smooth.
+    fn chaotic(&self) -> bool {
+        true
+    }
 }
 
 impl Simulator for ClosedForm {
     fn name(&self) -> String {
         "closed-form surrogate (not the engine)".into()
+    }
+
+    fn chaotic(&self) -> bool {
+        false
     }
 
     fn simulate(
@@ -110,6 +125,13 @@ impl Engine<'_> {
                     c.normal_stresses = s.iter().map(|v| v * 1e3).collect();
                 }
                 Scenario::Shear(c)
+            }
+            ScenarioKind::Compression => {
+                let mut c = CompressionConfig::preset(self.fidelity);
+                if let Some(s) = &e.conditions.normal_stresses_kpa {
+                    c = c.with_stresses(s.iter().map(|v| v * 1e3).collect());
+                }
+                Scenario::Compression(c)
             }
             ScenarioKind::Furrow => {
                 let mut c = FurrowConfig::preset(self.fidelity);

@@ -159,3 +159,36 @@ fn one_angle_cannot_pin_two_parameters_and_the_fit_says_so() {
         f.identifiability.warnings
     );
 }
+
+/// Plasticity hidden in a heap alone is absorbed by friction (as on the
+/// engine, `docs/discovery.md`); with a confined compression test beside
+/// the heap its rebound gives it away: found first, added, recovered.
+#[test]
+fn plasticity_is_found_once_a_compression_test_joins_the_heap() {
+    let reg = Registry::new();
+    let sim = ClosedForm::default();
+    let read = |f: &str| {
+        let p: Plan = calibration::read_json(Path::new(&format!("../../data/discovery/{f}"))).unwrap();
+        p.validate(f).unwrap();
+        p
+    };
+    let base = ModelSpec::load(Path::new("../../data/discovery/base_model_soft_fit.json"), &reg).unwrap();
+    let effect = reg.effect("plasticity").unwrap();
+    let truth = base.with_effect(&effect, 0.4).unwrap();
+    let heap_only = read("plan_collapse_test.json");
+    let both = read("plan_collapse_compression_test.json");
+    let opts = DiscoverOptions::default();
+    let data = synth(&sim, &truth, &heap_only, 3, &Noise::default(), &reg).unwrap();
+    let r = discover(&sim, &data, &base, &reg, &opts).unwrap();
+    assert!(r.steps[0].diagnosis.detected.is_none(), "heap alone: {}", r.steps[0].diagnosis.summary);
+    let data = synth(&sim, &truth, &both, 3, &Noise::default(), &reg).unwrap();
+    let r = discover(&sim, &data, &base, &reg, &opts).unwrap();
+    let first = &r.steps[0];
+    assert_eq!(first.diagnosis.ranked[0].effect.name, "plasticity", "{}", first.diagnosis.summary);
+    assert!(first.diagnosis.summary.contains("oedometer / rebound_strain"), "{}", first.diagnosis.summary);
+    assert!(r.model.effects.contains(&"plasticity".to_string()), "{}", r.stopped);
+    let last = r.steps.last().unwrap();
+    assert!(last.fit.comparison.p_value > 1e-3, "final χ²/dof {:.2}", last.fit.comparison.chi2_per_dof);
+    let p = last.fit.free.iter().find(|p| p.parameter == effect.parameter).unwrap();
+    assert!(p.ci95.0 <= 0.4 && 0.4 <= p.ci95.1, "λ_p = {} ± {}", p.value, p.se);
+}
