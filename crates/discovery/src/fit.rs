@@ -13,6 +13,16 @@
 //! (common random numbers) keep the differences from drowning in
 //! seed-to-seed scatter.
 //!
+//! On a chaotic simulator common random numbers do not hold (nearby points
+//! decorrelate), χ² is rugged on the scale of a standard error, and the
+//! accept-if-lower rule ends on a lucky point. So the fit ends with a few
+//! rounds of Gauss-Newton on a local quadratic response surface fitted to
+//! a designed set of points (`refine.rs`, [`FitOptions::refine_rounds`];
+//! not on the closed-form surrogate, whose χ² is smooth and where the
+//! surface's wider design would only add curvature bias):
+//! the surrogate-with-trust-region option the issue names, used where it
+//! pays. The reported Jacobian is then the surface's slopes.
+//!
 //! The weights σ are fixed at the starting point (measurement uncertainty
 //! and the standard error of the replicate mean there), so every iteration
 //! minimises the same function.
@@ -25,6 +35,7 @@ use crate::effects::Registry;
 use crate::error::DiscoveryError;
 use crate::measurement::MeasurementSet;
 use crate::model_spec::{ModelSpec, ParamSet};
+use crate::refine::{refine, Residuals};
 use crate::simulate::{predict, Prediction, Simulator};
 
 /// Options of [`fit`].
@@ -49,6 +60,15 @@ pub struct FitOptions {
     /// [`FittedParameter::profile_ci95`]): a few simulation points per
     /// parameter and side. Default: false.
     pub profile: bool,
+    /// Rounds of response-surface refinement after Levenberg-Marquardt
+    /// (`refine.rs`: 4p + 1 points a round, 13 for two parameters), for a
+    /// chaotic simulator only ([`Simulator::chaotic`]); 0 turns it off.
+    /// Default: 4.
+    pub refine_rounds: usize,
+    /// Least radius of the refinement's design, as a fraction of each
+    /// range (wide against the simulation scatter; the design reaches twice
+    /// it). Default: 0.1.
+    pub refine_radius: f64,
 }
 
 impl Default for FitOptions {
@@ -61,6 +81,8 @@ impl Default for FitOptions {
             chi2_tolerance: 1e-3,
             max_rejections: 6,
             profile: false,
+            refine_rounds: 4,
+            refine_radius: 0.1,
         }
     }
 }
@@ -136,7 +158,9 @@ pub struct FitReport {
     pub free: Vec<FittedParameter>,
     /// The comparison at the fitted point.
     pub comparison: Comparison,
-    /// χ² at each accepted iterate (the start first).
+    /// χ² at each accepted iterate (the start first), then at the
+    /// response-surface estimate when it was refined (which may be higher:
+    /// it is not chosen for being low).
     pub chi2_history: Vec<f64>,
     /// Iterations.
     pub iterations: usize,
@@ -538,6 +562,38 @@ pub fn fit(
             rejections += 1;
             if lambda > 1e8 || rejections >= opts.max_rejections {
                 break;
+            }
+        }
+    }
+    // Then Gauss-Newton on a local response surface, which averages the
+    // scatter that Levenberg-Marquardt's accept-if-lower rule selects on.
+    if opts.refine_rounds > 0 && sim.chaotic() {
+        let (_, se0, _) = identifiability(&j, &names, &widths);
+        let se_scaled: Vec<f64> = se0.iter().zip(&widths).map(|(s, w)| s / w).collect();
+        let mut eval = |pts: &[Vec<f64>], round: usize| -> Result<Vec<Residuals>, DiscoveryError> {
+            let preds = pb.eval(pts, &format!("fit: refine round {round}"))?;
+            Ok(preds
+                .iter()
+                .map(|q| {
+                    let z = whiten(q, &pb.measured, &used, &sigma);
+                    z.iter().all(|v| v.is_finite()).then_some(z)
+                })
+                .collect())
+        };
+        if let Some(r) =
+            refine(&u, &se_scaled, opts.refine_radius.clamp(1e-6, 0.25), opts.refine_rounds, &mut eval)?
+        {
+            points_evaluated += r.points;
+            let preds = pb.eval(std::slice::from_ref(&r.u), "fit: refined")?;
+            points_evaluated += 1;
+            let zr = whiten(&preds[0], &pb.measured, &used, &sigma);
+            if zr.iter().all(|v| v.is_finite()) {
+                u = r.u;
+                z = zr;
+                j = r.jacobian;
+                best_pred = preds[0].clone();
+                chi2 = chi2_of(&z);
+                history.push(chi2);
             }
         }
     }

@@ -28,6 +28,7 @@ mod error;
 pub mod fit;
 mod measurement;
 mod model_spec;
+mod refine;
 pub mod report;
 mod simulate;
 pub mod synth;
