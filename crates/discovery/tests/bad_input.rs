@@ -233,3 +233,34 @@ fn a_set_up_without_observables_is_not_simulated() {
     }
     assert_eq!(std::fs::read_dir(dir.path().join("jobs")).unwrap().count(), 2);
 }
+
+#[test]
+fn compression_stages_are_checked_and_set_the_scenario() {
+    let set = |conditions: serde_json::Value| {
+        serde_json::json!({
+            "description": "test",
+            "experiments": [{ "name": "oedometer", "scenario": "compression", "conditions": conditions,
+                "observables": [{ "name": "rebound_strain", "unit": "", "value": 0.02, "uncertainty": 0.002 }] }]
+        })
+    };
+    let e = load_err(set(serde_json::json!({ "normal_stresses_kpa": [8.0, 4.0] })));
+    assert!(e.contains("oedometer") && e.contains("normal_stresses_kpa") && e.contains("increase"), "{e}");
+    let e = load_err(set(serde_json::json!({ "opener_speed": 1.0 })));
+    assert!(e.contains("opener_speed") && e.contains("furrow"), "{e}");
+    // Accepted stages become the engine's loading stages, seated at a quarter of the lowest.
+    let dir = tempfile::tempdir().unwrap();
+    let p =
+        write(dir.path(), "meas.json", set(serde_json::json!({ "normal_stresses_kpa": [2.0, 4.0, 8.0] })));
+    let m = MeasurementSet::load(&p).unwrap();
+    let registry = Registry::new();
+    let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
+    let runner = calibration::Runner::new(cache, 1, &calibration::Silent, None).unwrap();
+    let engine = Engine { runner: &runner, fidelity: scenarios::Fidelity::Test, registry: &registry };
+    match engine.scenario(&m.experiments[0]) {
+        calibration::Scenario::Compression(c) => {
+            assert_eq!(c.stresses, vec![2e3, 4e3, 8e3]);
+            assert_eq!(c.seating_stress, 500.0);
+        }
+        other => panic!("not a compression: {other:?}"),
+    }
+}
