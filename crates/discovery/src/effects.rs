@@ -103,7 +103,11 @@ pub fn builtin_effects() -> Vec<EffectInfo> {
             "radius_spread",
             "",
             0.2,
-            (0.0, 0.5),
+            // Not to 0.5, where scenarios::SoilModel stops: the `test`
+            // slice, 25 mm across its periodic width, must be three
+            // interaction ranges wide, and radii up to 1.5r make the range
+            // 8.4 mm (a fit's design reached it, session 13).
+            (0.0, 0.4),
             false,
             "particle radii uniform in r(1 ± spread)",
         ),
