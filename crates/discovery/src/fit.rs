@@ -199,9 +199,40 @@ impl Problem<'_> {
         p
     }
 
+    /// Simulates points. When a batch of several fails, each point alone,
+    /// and a point the scenario refuses (a slice too narrow for the
+    /// model's interaction range) comes back unmeasurable (NaN): a step or
+    /// design point there is rejected or left out, not fatal. A single
+    /// point's failure is an error.
     fn eval(&self, us: &[Vec<f64>], stage: &str) -> Result<Vec<Prediction>, DiscoveryError> {
         let pts: Vec<ParamSet> = us.iter().map(|u| self.params(u)).collect();
-        predict(self.sim, self.set, &pts, self.seeds, stage)
+        match predict(self.sim, self.set, &pts, self.seeds, stage) {
+            Err(e) if pts.len() > 1 => {
+                let n = self.measured.len();
+                let alone: Vec<Option<Prediction>> = pts
+                    .iter()
+                    .map(|p| {
+                        predict(self.sim, self.set, std::slice::from_ref(p), self.seeds, stage)
+                            .ok()
+                            .map(|mut v| v.remove(0))
+                    })
+                    .collect();
+                if alone.iter().all(Option::is_none) {
+                    return Err(e);
+                }
+                Ok(alone
+                    .into_iter()
+                    .map(|q| {
+                        q.unwrap_or(Prediction {
+                            mean: vec![f64::NAN; n],
+                            se: vec![0.0; n],
+                            sd: vec![0.0; n],
+                        })
+                    })
+                    .collect())
+            }
+            r => r,
+        }
     }
 }
 

@@ -264,3 +264,48 @@ fn compression_stages_are_checked_and_set_the_scenario() {
         other => panic!("not a compression: {other:?}"),
     }
 }
+
+/// A simulator that refuses every batch holding a point with friction above
+/// 0.75 (as the engine refuses a slice too narrow for a model's
+/// interaction range), else 20° + 40°·μ².
+struct RefusesAbove;
+
+impl Simulator for RefusesAbove {
+    fn name(&self) -> String {
+        "refuses above 0.75".into()
+    }
+
+    fn simulate(
+        &self,
+        _: &MeasurementSet,
+        points: &[ParamSet],
+        seeds: &[u64],
+        _: &str,
+    ) -> Result<Batch, DiscoveryError> {
+        if points.iter().any(|p| p["static_friction"] > 0.75) {
+            return Err(DiscoveryError::Refused("friction above 0.75 cannot be simulated".into()));
+        }
+        Ok(points
+            .iter()
+            .map(|p| seeds.iter().map(|_| vec![20.0 + 40.0 * p["static_friction"].powi(2)]).collect())
+            .collect())
+    }
+}
+
+/// The fit's steps and response-surface design reach where the scenario
+/// refuses to run: those points are left out and the fit still lands on
+/// the minimum, μ̂ = √((38 − 20)/40) = 0.671.
+#[test]
+fn points_the_scenario_refuses_are_left_out_of_a_fit() {
+    let set: MeasurementSet = serde_json::from_value(serde_json::json!({
+        "description": "SYNTHETIC",
+        "experiments": [{ "name": "repose", "scenario": "collapse",
+            "observables": [{ "name": "angle_of_repose", "unit": "deg", "value": 38.0, "uncertainty": 1.0 }] }]
+    }))
+    .unwrap();
+    let reg = Registry::new();
+    let model = ModelSpec::load(Path::new("../../data/discovery/base_model.json"), &reg).unwrap();
+    let f = fit(&RefusesAbove, &set, &model, &reg, &FitOptions::default()).unwrap();
+    let best = (18.0f64 / 40.0).sqrt();
+    assert!((f.free[0].value - best).abs() < 1e-3, "{} against {best}", f.free[0].value);
+}
