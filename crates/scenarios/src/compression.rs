@@ -85,8 +85,8 @@ pub struct CompressionConfig {
 
 impl CompressionConfig {
     /// A preset: `paper` and `quick` the standard ring with the paper's
-    /// 2.5 mm particles (about 550) at the usual oedometer stages; `test` a
-    /// 40 mm × 15 mm ring (about 170 particles) at 25-100 kPa.
+    /// 2.5 mm particles (532) at the usual oedometer stages; `test` a
+    /// 40 mm × 15 mm ring (167 particles) at 25-100 kPa.
     pub fn preset(f: Fidelity) -> Self {
         let r: f64 = 2.5e-3;
         let count = |d: f64, h: f64| {
