@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use crate::checks::bad;
 use crate::collapse::Fidelity;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::sample_cell::{prepare, switch_on, Cell, Sample, Servo};
+use crate::sample_cell::{check_cell, prepare, switch_on, Cell, Sample, Servo};
 use crate::shear::CohesionFrom;
 use crate::soil::SoilModel;
 use crate::ScenarioError;
@@ -134,24 +134,7 @@ impl CompressionConfig {
 
     /// Checks the set-up; errors name the field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        let r = self.particle_radius;
-        if !(r.is_finite() && r > 0.0) {
-            return bad("particle_radius", format!("{r} must be > 0"));
-        }
-        if !(self.diameter.is_finite() && self.diameter > 4.0 * r) {
-            return bad("diameter", format!("{} m must exceed two particle diameters", self.diameter));
-        }
-        if !(self.height.is_finite() && self.height > 4.0 * r) {
-            return bad("height", format!("{} m must exceed two particle diameters", self.height));
-        }
-        if self.facets < 8 {
-            return bad("facets", "at least 8 sides are needed".into());
-        }
-        let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-        let cap = 0.64 * std::f64::consts::PI * 0.25 * self.diameter.powi(2) * self.height / v;
-        if self.particles == 0 || self.particles as f64 > cap {
-            return bad("particles", format!("{} must lie in 1..{cap:.0} for the ring", self.particles));
-        }
+        check_cell(self.particle_radius, self.diameter, self.height, self.facets, self.particles, "ring")?;
         let s0 = self.seating_stress;
         if !(s0.is_finite() && s0 > 0.0) {
             return bad("seating_stress", format!("{s0} Pa must be > 0"));

@@ -19,7 +19,7 @@ use dem_engine::observe::SettleDetector;
 use dem_engine::walls::{TriMesh, WallShape};
 use dem_engine::{Domain, Region, SimConfig, Simulation, Wall};
 
-use crate::checks::soil_sizes;
+use crate::checks::{bad, soil_sizes};
 use crate::shear::CohesionFrom;
 use crate::soil::{SoilModel, SOIL, WALL};
 use crate::ScenarioError;
@@ -79,6 +79,36 @@ pub(crate) struct Hold {
     /// Mean lid height over those control steps (m; over the last control
     /// steps on target, or the last height, when not reached).
     pub height: f64,
+}
+
+/// Checks a cell's geometry and particle count (errors name the field;
+/// `what` names the cell in the message: "box", "ring").
+pub(crate) fn check_cell(
+    r: f64,
+    diameter: f64,
+    height: f64,
+    facets: usize,
+    particles: usize,
+    what: &str,
+) -> Result<(), ScenarioError> {
+    if !(r.is_finite() && r > 0.0) {
+        return bad("particle_radius", format!("{r} must be > 0"));
+    }
+    if !(diameter.is_finite() && diameter > 4.0 * r) {
+        return bad("diameter", format!("{diameter} m must exceed two particle diameters"));
+    }
+    if !(height.is_finite() && height > 4.0 * r) {
+        return bad("height", format!("{height} m must exceed two particle diameters"));
+    }
+    if facets < 8 {
+        return bad("facets", "at least 8 sides are needed".into());
+    }
+    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let cap = 0.64 * std::f64::consts::PI * 0.25 * diameter.powi(2) * height / v;
+    if particles == 0 || particles as f64 > cap {
+        return bad("particles", format!("{particles} must lie in 1..{cap:.0} for the {what}"));
+    }
+    Ok(())
 }
 
 /// A ring of `n` flat facets, inner radius `radius` at the vertices, from
