@@ -116,6 +116,11 @@ impl Bulk {
     }
 }
 
+/// The experiment's applied stresses (Pa), or the preset's `default_kpa`.
+fn applied_stresses(e: &Experiment, default_kpa: &[f64]) -> Vec<f64> {
+    e.conditions.normal_stresses_kpa.as_deref().unwrap_or(default_kpa).iter().map(|s| s * 1e3).collect()
+}
+
 /// Confined compression: the elastic and the rearrangement strain at σ.
 fn compression_strain(b: &Bulk, sigma: f64) -> (f64, f64) {
     let e_star = b.modulus / (1.0 - 0.2);
@@ -192,14 +197,7 @@ impl ClosedForm {
                 }
             }
             ScenarioKind::Shear => {
-                let stresses: Vec<f64> = e
-                    .conditions
-                    .normal_stresses_kpa
-                    .clone()
-                    .unwrap_or_else(|| vec![100.0, 200.0, 300.0, 400.0])
-                    .iter()
-                    .map(|s| s * 1e3)
-                    .collect();
+                let stresses = applied_stresses(e, &[100.0, 200.0, 300.0, 400.0]);
                 let fit = || {
                     let n = stresses.len() as f64;
                     let mx = stresses.iter().sum::<f64>() / n;
@@ -218,14 +216,7 @@ impl ClosedForm {
                 }
             }
             ScenarioKind::Compression => {
-                let stresses: Vec<f64> = e
-                    .conditions
-                    .normal_stresses_kpa
-                    .clone()
-                    .unwrap_or_else(|| vec![50.0, 100.0, 200.0, 400.0])
-                    .iter()
-                    .map(|s| s * 1e3)
-                    .collect();
+                let stresses = applied_stresses(e, &[50.0, 100.0, 200.0, 400.0]);
                 let seat = 0.25 * stresses.iter().copied().fold(f64::INFINITY, f64::min);
                 let top = stresses.iter().copied().fold(0.0, f64::max);
                 let loading = |s: f64| {

@@ -225,13 +225,13 @@ pub fn run_compression_with<X: ContactLaw + Copy>(
     let h0 = seated.height;
     let mut reached = seated.reached;
     let mut heights = Vec::with_capacity(cfg.stresses.len());
-    let mut overlap = 0.0;
     for &s in &cfg.stresses {
         let h = hold(&mut sim, s)?;
         reached &= h.reached;
         heights.push(h.height);
-        overlap = mean_overlap_ratio(&sim);
     }
+    // At the highest stage, before unloading.
+    let overlap = mean_overlap_ratio(&sim);
     let unloaded = hold(&mut sim, cfg.seating_stress)?;
     reached &= unloaded.reached;
     let h_min = heights.iter().copied().fold(f64::INFINITY, f64::min);
