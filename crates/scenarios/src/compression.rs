@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use crate::checks::bad;
 use crate::collapse::Fidelity;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::sample_cell::{check_cell, prepare, switch_on, Cell, Sample, Servo};
+use crate::sample_cell::{check_cell, check_material, in_cell, prepare, switch_on, Cell, Sample, Servo};
 use crate::shear::CohesionFrom;
 use crate::soil::SoilModel;
 use crate::ScenarioError;
@@ -165,12 +165,7 @@ impl CompressionConfig {
         if self.control_every == 0 {
             return bad("control_every", "must be > 0".into());
         }
-        if let Some(m) = &self.cell_material {
-            if let Err(e) = m.validate() {
-                return bad("cell_material", e.to_string());
-            }
-        }
-        Ok(())
+        check_material("cell_material", &self.cell_material)
     }
 }
 
@@ -192,14 +187,7 @@ pub fn run_compression_with<X: ContactLaw + Copy>(
     seed: u64,
 ) -> Result<Observables, ScenarioError> {
     cfg.validate()?;
-    let in_cell;
-    let model = match cfg.cell_material {
-        Some(wall) => {
-            in_cell = SoilModel { wall, ..model.clone() };
-            &in_cell
-        }
-        None => model,
-    };
+    let model = &*in_cell(model, cfg.cell_material);
     let cell = Cell {
         diameter: cfg.diameter,
         height: cfg.height,

@@ -13,7 +13,9 @@
 //! stayed within the tolerance of the target for [`STEADY_STEPS`] control
 //! steps.
 
-use dem_contact::{ContactLaw, PairCoefficients, Vec3};
+use std::borrow::Cow;
+
+use dem_contact::{ContactLaw, Material, PairCoefficients, Vec3};
 use dem_engine::insertion::{FillTarget, RandomFill};
 use dem_engine::observe::SettleDetector;
 use dem_engine::walls::{TriMesh, WallShape};
@@ -113,6 +115,24 @@ pub(crate) fn check_cell(
 
 /// A ring of `n` flat facets, inner radius `radius` at the vertices, from
 /// z0 to z1, centred on the z axis.
+/// The model as the cell sees it: its walls (rings, floor, lid) in
+/// `material`, the soil-wall coefficients the model's own; `None`: the
+/// model's wall material.
+pub(crate) fn in_cell(model: &SoilModel, material: Option<Material>) -> Cow<'_, SoilModel> {
+    match material {
+        Some(wall) => Cow::Owned(SoilModel { wall, ..model.clone() }),
+        None => Cow::Borrowed(model),
+    }
+}
+
+/// Checks a cell material given in a config (`field` names it).
+pub(crate) fn check_material(field: &str, material: &Option<Material>) -> Result<(), ScenarioError> {
+    match material {
+        Some(m) => m.validate().or_else(|e| bad(field, e.to_string())),
+        None => Ok(()),
+    }
+}
+
 fn ring(radius: f64, z0: f64, z1: f64, n: usize) -> Result<TriMesh, ScenarioError> {
     let p = |k: usize, z: f64| {
         let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;

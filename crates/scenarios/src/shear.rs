@@ -33,7 +33,7 @@
 //! number `I = γ̇ d √(ρ/σ)` with the
 //! shear-band thickness taken as ten diameters (quasi-static below 10⁻³).
 
-use dem_contact::{ContactLaw, Vec3};
+use dem_contact::{ContactLaw, Material, Vec3};
 use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
@@ -42,7 +42,7 @@ use crate::checks::bad;
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::sample_cell::{check_cell, prepare, switch_on, Cell, Sample, Servo};
+use crate::sample_cell::{check_cell, check_material, in_cell, prepare, switch_on, Cell, Sample, Servo};
 use crate::soil::SoilModel;
 use crate::ScenarioError;
 
@@ -95,6 +95,15 @@ pub struct ShearConfig {
     /// not written, so files made before the field read as they were made.
     #[serde(default, skip_serializing_if = "CohesionFrom::is_fill")]
     pub cohesion_from: CohesionFrom,
+    /// Material of the rings, floor and lid (the soil-wall coefficients
+    /// stay the model's); `None`: the model's wall material (the paper's
+    /// PMMA at G = 2 MPa). Presets, and when a file omits it: `None` (then
+    /// not written). A steel box (`Material::steel`, the ZJ apparatus's)
+    /// is not yet the preset: with it the `test` sample's servo error is
+    /// 5.3 %, past the 5 % its check allows, and a cohesive sample's gain
+    /// falls below Rumpf's estimate (`docs/shear.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub box_material: Option<Material>,
 }
 
 /// When a shear sample's cohesion is switched on. Cohesive grains poured
@@ -148,6 +157,7 @@ impl ShearConfig {
             consolidation_max_time: 1.0,
             time_step: None,
             cohesion_from: CohesionFrom::Consolidated,
+            box_material: None,
         };
         match f {
             Fidelity::Paper => base,
@@ -188,7 +198,7 @@ impl ShearConfig {
         if self.control_every == 0 {
             return bad("control_every", "must be > 0".into());
         }
-        Ok(())
+        check_material("box_material", &self.box_material)
     }
 }
 
@@ -287,6 +297,7 @@ pub fn run_shear_with<X: ContactLaw + Copy>(
     seed: u64,
 ) -> Result<Observables, ScenarioError> {
     cfg.validate()?;
+    let model = &*in_cell(model, cfg.box_material);
     let mut stages = Vec::new();
     for &s in &cfg.normal_stresses {
         stages.push(shear_one(model, extra, cfg, s, seed)?);

@@ -95,6 +95,28 @@ fn bad_shear_setups_name_the_field() {
     assert_eq!(field(&|c| c.particles = 100_000), "particles");
     assert_eq!(field(&|c| c.shear_displacement = 0.04), "shear_displacement");
     assert_eq!(field(&|c| c.facets = 4), "facets");
+    let steel = |c: &mut ShearConfig| {
+        c.box_material = Some(dem_contact::Material { shear_modulus: -1.0, ..dem_contact::Material::steel() })
+    };
+    assert_eq!(field(&steel), "box_material");
+}
+
+/// The presets' box is the model's walls; a steel one is written and read
+/// back; a file without `box_material` reads as the model's walls and
+/// writes none.
+#[test]
+fn box_material_is_written_only_when_set() {
+    let mut c = ShearConfig::preset(Fidelity::Test);
+    assert_eq!(c.box_material, None);
+    assert!(serde_json::to_value(&c).unwrap().get("box_material").is_none());
+    c.box_material = Some(dem_contact::Material::steel());
+    let mut v = serde_json::to_value(&c).unwrap();
+    let back: ShearConfig = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(back, c);
+    v.as_object_mut().unwrap().remove("box_material");
+    let old: ShearConfig = serde_json::from_value(v).unwrap();
+    assert_eq!(old.box_material, None);
+    assert!(serde_json::to_value(&old).unwrap().get("box_material").is_none());
 }
 
 /// A file without `cohesion_from` reads as the fill (as it was made) and
