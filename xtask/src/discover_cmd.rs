@@ -213,7 +213,7 @@ pub fn discover(a: ModelData) -> anyhow::Result<()> {
                 refit: a.common.fit_options(seeds),
                 ..Default::default()
             },
-            max_added: 0,
+            ..Default::default()
         };
         let r = discovery::discover(sim, &d, &m, reg, &opts)?;
         for (k, s) in r.steps.iter().enumerate() {
@@ -223,7 +223,11 @@ pub fn discover(a: ModelData) -> anyhow::Result<()> {
                 s.effects.join(", "),
                 c.chi2_per_dof,
                 c.p_value,
-                s.added.as_ref().map(|e| format!(" → add {e}")).unwrap_or_default()
+                match (&s.added, s.restarted) {
+                    (Some(e), _) => format!(" → add {e}"),
+                    (None, true) => " → refit from a better start".into(),
+                    (None, false) => String::new(),
+                }
             );
             println!("  {}", s.diagnosis.summary);
         }

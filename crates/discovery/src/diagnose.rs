@@ -22,7 +22,13 @@
 //! (`confirm_top`, 3 by default) are therefore refitted with the effect
 //! added, and ranked by the refitted χ² (the likelihood-ratio statistic
 //! χ²_base − χ²_with is reported): detection by the score, the choice by
-//! the likelihood ratio.
+//! the likelihood ratio. A refit counts only when it needs the effect: its
+//! parameter's 95 % interval must exclude the off value. A refit that lowers
+//! χ² with the effect at about zero found a better point of the base model
+//! (on a simulator's rugged χ² the base fit can stop short of its
+//! minimum), not the effect; when it lowers χ² by more than 3.84 its other
+//! parameters are returned as [`Diagnosis::restart`], a better start for
+//! the base fit, whose scores are then taken at the wrong point.
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -85,6 +91,11 @@ pub struct CandidateTest {
     pub refit_chi2: Option<f64>,
     /// The effect's parameter in that refit.
     pub refit_value: Option<f64>,
+    /// Whether that refit needs the effect: its parameter's 95 % interval
+    /// excludes the off value (0). A refit that does not is not a
+    /// confirmation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refit_distinct: Option<bool>,
     /// Why the candidate could not be tested (its runs failed).
     pub error: Option<String>,
 }
@@ -108,6 +119,12 @@ pub struct Diagnosis {
     pub summary: String,
     /// Effects asked for that are already in the model (not tested).
     pub skipped: Vec<String>,
+    /// A better start for the base model's free parameters: those of a
+    /// confirming refit that lowered χ² by more than 3.84 below the base
+    /// fit with the effect's parameter indistinguishable from off (the base
+    /// fit stopped short of its minimum). `None` when no refit did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restart: Option<Vec<(String, f64)>>,
 }
 
 fn std_normal_sf(t: f64) -> f64 {
@@ -218,6 +235,7 @@ pub fn diagnose(
                     evidence: Vec::new(),
                     refit_chi2: None,
                     refit_value: None,
+                    refit_distinct: None,
                     error: Some(e.clone()),
                 });
                 continue;
@@ -266,6 +284,7 @@ pub fn diagnose(
             evidence,
             refit_chi2: None,
             refit_value: None,
+            refit_distinct: None,
             error: None,
         });
     }
@@ -280,24 +299,56 @@ pub fn diagnose(
     // Confirm the leading significant candidates by refitting with each.
     let confirm: Vec<usize> =
         (0..tests.len()).filter(|&k| tests[k].significant).take(opts.confirm_top).collect();
+    let mut best_restart: Option<(f64, Vec<(String, f64)>)> = None;
     if confirm.len() > 1 {
         let refit_opts = FitOptions { seeds: seeds.clone(), profile: false, ..opts.refit.clone() };
         for &k in &confirm {
             let start = if tests[k].estimate != 0.0 { tests[k].estimate } else { tests[k].effect.probe };
             let m = base.model.with_effect(&tests[k].effect, start)?;
             let f = fit(sim, set, &m, registry, &refit_opts)?;
+            let own = f.free.iter().find(|p| p.parameter == tests[k].effect.parameter);
             tests[k].refit_chi2 = Some(f.comparison.chi2);
-            tests[k].refit_value =
-                f.free.iter().find(|p| p.parameter == tests[k].effect.parameter).map(|p| p.value);
+            tests[k].refit_value = own.map(|p| p.value);
+            let distinct = own.is_some_and(|p| needs_effect(p.value, p.se));
+            tests[k].refit_distinct = Some(distinct);
+            if !distinct && offers_better_start(chi2, best_restart.as_ref().map(|r| r.0), f.comparison.chi2) {
+                let base_free: Vec<(String, f64)> = f
+                    .free
+                    .iter()
+                    .filter(|p| p.parameter != tests[k].effect.parameter)
+                    .map(|p| (p.parameter.clone(), p.value))
+                    .collect();
+                best_restart = Some((f.comparison.chi2, base_free));
+            }
         }
-        // Confirmed candidates first, by refitted χ²; the rest keep their order.
-        let key = |t: &CandidateTest| t.refit_chi2.unwrap_or(f64::INFINITY);
-        tests.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.p_value.total_cmp(&b.p_value)));
+        // Confirmed candidates first, by refitted χ²; then those whose refit
+        // did not need them; the rest keep their order.
+        let key = |t: &CandidateTest| match t.refit_distinct {
+            Some(true) => (0, t.refit_chi2.unwrap_or(f64::INFINITY)),
+            Some(false) => (1, t.refit_chi2.unwrap_or(f64::INFINITY)),
+            None => (2, f64::INFINITY),
+        };
+        tests.sort_by(|a, b| {
+            let (ka, kb) = (key(a), key(b));
+            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(a.p_value.total_cmp(&b.p_value))
+        });
     }
     let dof = base.comparison.dof;
     let misfit_p = crate::compare::chi2_p(chi2, dof);
-    let detected = tests.first().filter(|t| t.significant).map(|t| t.effect.name.clone());
-    let summary = summary(&tests, detected.is_some(), chi2, dof, misfit_p, opts.alpha);
+    let detected = tests
+        .iter()
+        .find(|t| t.significant && t.refit_distinct != Some(false))
+        .map(|t| t.effect.name.clone());
+    let unneeded = tests.iter().any(|t| t.significant && t.refit_distinct == Some(false));
+    let summary = match tests.iter().find(|t| Some(&t.effect.name) == detected.as_ref()) {
+        Some(t) => summary(Some(t), chi2, dof, misfit_p, opts.alpha),
+        None if unneeded => format!(
+            "No missing effect confirmed: the significant candidates' refits lowered χ² with each effect's \
+             parameter indistinguishable from off, so the base fit had stopped short of its minimum{}.",
+            if best_restart.is_some() { "; refit the base model from the better point first" } else { "" }
+        ),
+        None => summary(None, chi2, dof, misfit_p, opts.alpha),
+    };
     Ok(Diagnosis {
         chi2,
         dof,
@@ -307,13 +358,29 @@ pub fn diagnose(
         detected,
         summary,
         skipped,
+        restart: best_restart.map(|r| r.1),
     })
 }
 
-fn summary(tests: &[CandidateTest], detected: bool, chi2: f64, dof: usize, p: f64, alpha: f64) -> String {
+/// Whether a refit needs its effect: the parameter's 95 % interval
+/// (value ± 1.96 se) excludes the off value, 0.
+pub fn needs_effect(value: f64, se: f64) -> bool {
+    value.abs() > 1.96 * se
+}
+
+/// Whether a refit that did not need its effect, at `refit_chi2`, is a
+/// better start for the base fit (at `base_chi2`) than the best one found
+/// so far: lower than the base by more than 3.84 (the 5 % point of χ² with
+/// one degree of freedom, so not a chance dip of the scatter) and lower
+/// than the best so far.
+pub fn offers_better_start(base_chi2: f64, best_so_far: Option<f64>, refit_chi2: f64) -> bool {
+    refit_chi2 < base_chi2 - 3.84 && best_so_far.is_none_or(|b| refit_chi2 < b)
+}
+
+fn summary(detected: Option<&CandidateTest>, chi2: f64, dof: usize, p: f64, alpha: f64) -> String {
     let per = if dof > 0 { chi2 / dof as f64 } else { f64::NAN };
-    match tests.first() {
-        Some(t) if detected => {
+    match detected {
+        Some(t) => {
             let obs: Vec<String> = t
                 .evidence
                 .iter()
@@ -345,5 +412,28 @@ fn summary(tests: &[CandidateTest], detected: bool, chi2: f64, dof: usize, p: f6
             "No missing effect detected: no candidate is significant at the {alpha} level (family-wise, Holm), and the \
              misfit χ²/dof = {per:.2} (p = {p:.2}) is consistent with the uncertainties."
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The engine's hidden-JKR run at `test` fidelity (session 14), round 1:
+    /// the base fit (friction and surface energy) at χ² = 14.4; the
+    /// polydispersity refit reached χ² = 3.6 with a spread of
+    /// 0.0047 ± 0.0085, the base model at a better point; wall friction
+    /// refitted to an offset well away from zero.
+    #[test]
+    fn a_refit_with_its_effect_at_zero_is_a_better_start_not_a_confirmation() {
+        assert!(!needs_effect(0.0047, 0.0085));
+        assert!(offers_better_start(14.4, None, 3.6));
+        assert!(needs_effect(0.451, 0.05));
+        assert!(needs_effect(-0.12, 0.011), "a negative offset needs its effect too");
+        // A dip within the scatter (less than 3.84 below the base) is not a
+        // better start, nor one above the best found so far.
+        assert!(!offers_better_start(14.4, None, 11.0));
+        assert!(!offers_better_start(14.4, Some(3.6), 7.8));
+        assert!(offers_better_start(14.4, Some(7.8), 3.6));
     }
 }

@@ -1,7 +1,11 @@
 //! Add the missing effect and watch the error fall: fit, diagnose, add
 //! the best significant candidate (free, starting at its estimate), refit,
 //! and repeat until no candidate is significant. A starting model without
-//! free parameters is evaluated as it is in the first round.
+//! free parameters is evaluated as it is in the first round. When the
+//! diagnosis finds that the fit stopped short of its minimum (a confirming
+//! refit lowered χ² with its effect at about zero: [`Diagnosis::restart`]),
+//! the round is refitted from that better point before anything is added,
+//! at most [`DiscoverOptions::restarts`] times in a row.
 
 use serde::{Deserialize, Serialize};
 
@@ -14,7 +18,7 @@ use crate::model_spec::ModelSpec;
 use crate::simulate::Simulator;
 
 /// Options of [`discover`].
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DiscoverOptions {
     /// Fit options (seeds, iterations).
@@ -23,6 +27,15 @@ pub struct DiscoverOptions {
     pub diagnose: DiagnoseOptions,
     /// Most effects to add. Default (0): as many as there are candidates.
     pub max_added: usize,
+    /// Most refits from a diagnosis's better start in a row, before an
+    /// effect is added or the loop stops. Default: 1.
+    pub restarts: usize,
+}
+
+impl Default for DiscoverOptions {
+    fn default() -> Self {
+        Self { fit: FitOptions::default(), diagnose: DiagnoseOptions::default(), max_added: 0, restarts: 1 }
+    }
 }
 
 /// One round: the model, its fit and its diagnosis.
@@ -36,6 +49,10 @@ pub struct DiscoverStep {
     pub diagnosis: Diagnosis,
     /// The effect added after this round, if any.
     pub added: Option<String>,
+    /// Whether the next round refits the same effects from the diagnosis's
+    /// better start instead.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub restarted: bool,
 }
 
 /// The whole loop.
@@ -69,6 +86,7 @@ pub fn discover(
     let max_added = if opts.max_added == 0 { registry.effects().len() } else { opts.max_added };
     let mut current = model.clone();
     let mut steps = Vec::new();
+    let mut restarts = 0;
     let stopped = loop {
         let f = if current.free.is_empty() {
             evaluate(sim, set, &current, registry, &opts.fit.seeds)?
@@ -79,7 +97,23 @@ pub fn discover(
         let next = d.detected.clone();
         let added_count = steps.iter().filter(|s: &&DiscoverStep| s.added.is_some()).count();
         current = f.model.clone();
-        let mut step = DiscoverStep { effects: current.effects.clone(), fit: f, diagnosis: d, added: None };
+        let mut step = DiscoverStep {
+            effects: current.effects.clone(),
+            fit: f,
+            diagnosis: d,
+            added: None,
+            restarted: false,
+        };
+        if let Some(better) = step.diagnosis.restart.clone().filter(|_| restarts < opts.restarts) {
+            for (name, value) in better {
+                current.parameters.insert(name, value);
+            }
+            restarts += 1;
+            step.restarted = true;
+            steps.push(step);
+            continue;
+        }
+        restarts = 0;
         match next {
             Some(name) if added_count < max_added => {
                 let t =

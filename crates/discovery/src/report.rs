@@ -409,7 +409,11 @@ pub fn write_discover(
             c.dof,
             c.chi2_per_dof,
             c.p_value,
-            s.added.clone().unwrap_or_else(|| "—".into())
+            match (&s.added, s.restarted) {
+                (Some(e), _) => e.clone(),
+                (None, true) => "— (refit from a better start)".into(),
+                (None, false) => "—".into(),
+            }
         );
     }
     md += "\n## Each observable's z-score by round\n\n| observable |";
