@@ -30,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let opts = DiscoverOptions {
         fit: FitOptions::default(),
         diagnose: DiagnoseOptions { confirm_top: 0, ..Default::default() },
-        max_added: 0,
+        ..Default::default()
     };
     let r = discover(&engine, &set, &model, &registry, &opts)?;
     for (k, s) in r.steps.iter().enumerate() {
