@@ -26,9 +26,10 @@
 //! parameter's 95 % interval must exclude the off value. A refit that lowers
 //! χ² with the effect at about zero found a better point of the base model
 //! (on a simulator's rugged χ² the base fit can stop short of its
-//! minimum), not the effect; when it lowers χ² by more than 3.84 its other
-//! parameters are returned as [`Diagnosis::restart`], a better start for
-//! the base fit, whose scores are then taken at the wrong point.
+//! minimum), not the effect; when it lowers χ² by more than 3.84, and below
+//! every refit that needs its effect, its other parameters are returned as
+//! [`Diagnosis::restart`], a better start for the base fit, whose scores are
+//! then taken at the wrong point.
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -121,8 +122,9 @@ pub struct Diagnosis {
     pub skipped: Vec<String>,
     /// A better start for the base model's free parameters: those of a
     /// confirming refit that lowered χ² by more than 3.84 below the base
-    /// fit with the effect's parameter indistinguishable from off (the base
-    /// fit stopped short of its minimum). `None` when no refit did.
+    /// fit, and below every refit that needs its effect, with the effect's
+    /// parameter indistinguishable from off (the base fit stopped short of
+    /// its minimum). `None` when no refit did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restart: Option<Vec<(String, f64)>>,
 }
@@ -299,7 +301,7 @@ pub fn diagnose(
     // Confirm the leading significant candidates by refitting with each.
     let confirm: Vec<usize> =
         (0..tests.len()).filter(|&k| tests[k].significant).take(opts.confirm_top).collect();
-    let mut best_restart: Option<(f64, Vec<(String, f64)>)> = None;
+    let mut refits: Vec<Refit> = Vec::new();
     if confirm.len() > 1 {
         let refit_opts = FitOptions { seeds: seeds.clone(), profile: false, ..opts.refit.clone() };
         for &k in &confirm {
@@ -311,15 +313,13 @@ pub fn diagnose(
             tests[k].refit_value = own.map(|p| p.value);
             let distinct = own.is_some_and(|p| needs_effect(p.value, p.se));
             tests[k].refit_distinct = Some(distinct);
-            if !distinct && offers_better_start(chi2, best_restart.as_ref().map(|r| r.0), f.comparison.chi2) {
-                let base_free: Vec<(String, f64)> = f
-                    .free
-                    .iter()
-                    .filter(|p| p.parameter != tests[k].effect.parameter)
-                    .map(|p| (p.parameter.clone(), p.value))
-                    .collect();
-                best_restart = Some((f.comparison.chi2, base_free));
-            }
+            let others = f
+                .free
+                .iter()
+                .filter(|p| p.parameter != tests[k].effect.parameter)
+                .map(|p| (p.parameter.clone(), p.value))
+                .collect();
+            refits.push(Refit { chi2: f.comparison.chi2, needs_effect: distinct, others });
         }
         // Confirmed candidates first, by refitted χ²; then those whose refit
         // did not need them; the rest keep their order.
@@ -339,15 +339,23 @@ pub fn diagnose(
         .iter()
         .find(|t| t.significant && t.refit_distinct != Some(false))
         .map(|t| t.effect.name.clone());
+    let restart = better_start(chi2, &refits);
     let unneeded = tests.iter().any(|t| t.significant && t.refit_distinct == Some(false));
     let summary = match tests.iter().find(|t| Some(&t.effect.name) == detected.as_ref()) {
         Some(t) => summary(Some(t), chi2, dof, misfit_p, opts.alpha),
         None if unneeded => format!(
             "No missing effect confirmed: the significant candidates' refits lowered χ² with each effect's \
              parameter indistinguishable from off, so the base fit had stopped short of its minimum{}.",
-            if best_restart.is_some() { "; refit the base model from the better point first" } else { "" }
+            if restart.is_some() { "; refit the base model from the better point first" } else { "" }
         ),
         None => summary(None, chi2, dof, misfit_p, opts.alpha),
+    };
+    let summary = match &restart {
+        Some(_) if detected.is_some() => format!(
+            "{summary} But a refit without need of its effect fitted better still: the base fit stopped short of \
+             its minimum; refit it from that point before adding anything."
+        ),
+        _ => summary,
     };
     Ok(Diagnosis {
         chi2,
@@ -358,7 +366,7 @@ pub fn diagnose(
         detected,
         summary,
         skipped,
-        restart: best_restart.map(|r| r.1),
+        restart,
     })
 }
 
@@ -368,13 +376,29 @@ pub fn needs_effect(value: f64, se: f64) -> bool {
     value.abs() > 1.96 * se
 }
 
-/// Whether a refit that did not need its effect, at `refit_chi2`, is a
-/// better start for the base fit (at `base_chi2`) than the best one found
-/// so far: lower than the base by more than 3.84 (the 5 % point of χ² with
-/// one degree of freedom, so not a chance dip of the scatter) and lower
-/// than the best so far.
-pub fn offers_better_start(base_chi2: f64, best_so_far: Option<f64>, refit_chi2: f64) -> bool {
-    refit_chi2 < base_chi2 - 3.84 && best_so_far.is_none_or(|b| refit_chi2 < b)
+/// One confirming refit, as [`better_start`] weighs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refit {
+    /// Its χ².
+    pub chi2: f64,
+    /// Whether it needs its effect ([`needs_effect`]).
+    pub needs_effect: bool,
+    /// Its values of the base model's free parameters.
+    pub others: Vec<(String, f64)>,
+}
+
+/// The better start for a base fit at `base_chi2` that the confirming
+/// refits offer: the lowest refit that did not need its effect, when it
+/// lies more than 3.84 below the base (the 5 % point of χ² with one degree
+/// of freedom, so not a chance dip of the scatter) and below every refit
+/// that did need its effect (else that effect is the better explanation).
+pub fn better_start(base_chi2: f64, refits: &[Refit]) -> Option<Vec<(String, f64)>> {
+    let needed = refits.iter().filter(|r| r.needs_effect).map(|r| r.chi2).fold(f64::INFINITY, f64::min);
+    refits
+        .iter()
+        .filter(|r| !r.needs_effect && r.chi2 < base_chi2 - 3.84 && r.chi2 < needed)
+        .min_by(|a, b| a.chi2.total_cmp(&b.chi2))
+        .map(|r| r.others.clone())
 }
 
 fn summary(detected: Option<&CandidateTest>, chi2: f64, dof: usize, p: f64, alpha: f64) -> String {
@@ -419,21 +443,30 @@ fn summary(detected: Option<&CandidateTest>, chi2: f64, dof: usize, p: f64, alph
 mod tests {
     use super::*;
 
-    /// The engine's hidden-JKR run at `test` fidelity (session 14), round 1:
-    /// the base fit (friction and surface energy) at χ² = 14.4; the
-    /// polydispersity refit reached χ² = 3.6 with a spread of
-    /// 0.0047 ± 0.0085, the base model at a better point; wall friction
-    /// refitted to an offset well away from zero.
+    fn refit(chi2: f64, needs_effect: bool, mu: f64) -> Refit {
+        Refit { chi2, needs_effect, others: vec![("static_friction".into(), mu)] }
+    }
+
+    /// The engine's hidden-JKR runs at `test` fidelity (session 14). Round
+    /// 1 of the first: the base fit (friction and surface energy) at
+    /// χ² = 14.4; the polydispersity refit reached 3.6 with a spread of
+    /// 0.0047 ± 0.0085 (the base model at a better point), wall friction
+    /// 7.8 at an offset well away from zero, plasticity 13.9. Round 0 of
+    /// the second: base 99.4; JKR's refit 14.4 needs its effect, the
+    /// bridge's 71.3 at a volume of zero does not and is no better start.
     #[test]
     fn a_refit_with_its_effect_at_zero_is_a_better_start_not_a_confirmation() {
         assert!(!needs_effect(0.0047, 0.0085));
-        assert!(offers_better_start(14.4, None, 3.6));
         assert!(needs_effect(0.451, 0.05));
         assert!(needs_effect(-0.12, 0.011), "a negative offset needs its effect too");
+        let round1 = [refit(3.6, false, 0.968), refit(7.8, true, 1.0), refit(13.9, true, 0.99)];
+        assert_eq!(better_start(14.4, &round1), Some(vec![("static_friction".to_string(), 0.968)]));
+        let round0 = [refit(14.4, true, 0.99), refit(71.3, false, 0.97)];
+        assert_eq!(better_start(99.4, &round0), None);
         // A dip within the scatter (less than 3.84 below the base) is not a
-        // better start, nor one above the best found so far.
-        assert!(!offers_better_start(14.4, None, 11.0));
-        assert!(!offers_better_start(14.4, Some(3.6), 7.8));
-        assert!(offers_better_start(14.4, Some(7.8), 3.6));
+        // better start; of two, the lower wins.
+        assert_eq!(better_start(14.4, &[refit(11.0, false, 0.9)]), None);
+        let two = [refit(9.0, false, 0.8), refit(5.0, false, 0.7)];
+        assert_eq!(better_start(14.4, &two), Some(vec![("static_friction".to_string(), 0.7)]));
     }
 }
