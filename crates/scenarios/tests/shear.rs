@@ -14,10 +14,15 @@ fn stiff(surface_energy: f64) -> SoilModel {
     m
 }
 
+/// The dry `test` sample (seed 1), run once for the tests that need it.
+fn dry() -> &'static Observables {
+    static DRY: std::sync::OnceLock<Observables> = std::sync::OnceLock::new();
+    DRY.get_or_init(|| run_shear(&stiff(0.0), &ShearConfig::preset(Fidelity::Test), 1).unwrap())
+}
+
 #[test]
 fn cohesionless_spheres_shear_like_spheres() {
-    let cfg = ShearConfig::preset(Fidelity::Test);
-    let dry = run_shear(&stiff(0.0), &cfg, 1).unwrap();
+    let dry = dry();
     let phi = dry.get("friction_angle").unwrap();
     // Monodisperse spheres with μ = 0.5 and a little rolling resistance:
     // simulations report critical-state friction angles of about 20-25° and
@@ -52,8 +57,9 @@ fn cohesion_switched_on_after_consolidation_strengthens_the_sample() {
     let cfg = ShearConfig::preset(Fidelity::Test);
     assert_eq!(cfg.cohesion_from, CohesionFrom::Consolidated);
     let gamma = 10.0;
-    let dry = run_shear(&stiff(0.0), &cfg, 1).unwrap();
+    // The cohesive sample first: the other test runs the dry one meanwhile.
     let wet = run_shear(&stiff(gamma), &cfg, 1).unwrap();
+    let dry = dry();
     assert_eq!(wet.get("consolidated_all"), Some(1.0), "consolidated before the shear");
     let (pd, pw) = (&dry.profiles["peak_shear_stress"].y, &wet.profiles["peak_shear_stress"].y);
     assert!(pd.iter().zip(pw).all(|(d, w)| w > d), "stronger at every stress: dry {pd:?}, cohesive {pw:?}");
