@@ -344,9 +344,14 @@ pub fn diagnose(
     let summary = match tests.iter().find(|t| Some(&t.effect.name) == detected.as_ref()) {
         Some(t) => summary(Some(t), chi2, dof, misfit_p, opts.alpha),
         None if unneeded => format!(
-            "No missing effect confirmed: the significant candidates' refits lowered χ² with each effect's \
-             parameter indistinguishable from off, so the base fit had stopped short of its minimum{}.",
-            if restart.is_some() { "; refit the base model from the better point first" } else { "" }
+            "No missing effect confirmed: the significant candidates' refits left each effect's parameter \
+             indistinguishable from off{}.",
+            if restart.is_some() {
+                ", and one lowered χ² by more than 3.84: the base fit had stopped short of its minimum; refit it \
+                 from that point first"
+            } else {
+                ""
+            }
         ),
         None => summary(None, chi2, dof, misfit_p, opts.alpha),
     };
