@@ -96,7 +96,7 @@ pub struct CandidateTest {
     /// excludes the off value (0). A refit that does not is not a
     /// confirmation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub refit_distinct: Option<bool>,
+    pub refit_needs_effect: Option<bool>,
     /// Why the candidate could not be tested (its runs failed).
     pub error: Option<String>,
 }
@@ -237,7 +237,7 @@ pub fn diagnose(
                     evidence: Vec::new(),
                     refit_chi2: None,
                     refit_value: None,
-                    refit_distinct: None,
+                    refit_needs_effect: None,
                     error: Some(e.clone()),
                 });
                 continue;
@@ -286,7 +286,7 @@ pub fn diagnose(
             evidence,
             refit_chi2: None,
             refit_value: None,
-            refit_distinct: None,
+            refit_needs_effect: None,
             error: None,
         });
     }
@@ -311,19 +311,19 @@ pub fn diagnose(
             let own = f.free.iter().find(|p| p.parameter == tests[k].effect.parameter);
             tests[k].refit_chi2 = Some(f.comparison.chi2);
             tests[k].refit_value = own.map(|p| p.value);
-            let distinct = own.is_some_and(|p| needs_effect(p.value, p.se));
-            tests[k].refit_distinct = Some(distinct);
+            let needed = own.is_some_and(|p| needs_effect(p.value, p.se));
+            tests[k].refit_needs_effect = Some(needed);
             let others = f
                 .free
                 .iter()
                 .filter(|p| p.parameter != tests[k].effect.parameter)
                 .map(|p| (p.parameter.clone(), p.value))
                 .collect();
-            refits.push(Refit { chi2: f.comparison.chi2, needs_effect: distinct, others });
+            refits.push(Refit { chi2: f.comparison.chi2, needs_effect: needed, others });
         }
         // Confirmed candidates first, by refitted χ²; then those whose refit
         // did not need them; the rest keep their order.
-        let key = |t: &CandidateTest| match t.refit_distinct {
+        let key = |t: &CandidateTest| match t.refit_needs_effect {
             Some(true) => (0, t.refit_chi2.unwrap_or(f64::INFINITY)),
             Some(false) => (1, t.refit_chi2.unwrap_or(f64::INFINITY)),
             None => (2, f64::INFINITY),
@@ -337,10 +337,10 @@ pub fn diagnose(
     let misfit_p = crate::compare::chi2_p(chi2, dof);
     let detected = tests
         .iter()
-        .find(|t| t.significant && t.refit_distinct != Some(false))
+        .find(|t| t.significant && t.refit_needs_effect != Some(false))
         .map(|t| t.effect.name.clone());
     let restart = better_start(chi2, &refits);
-    let unneeded = tests.iter().any(|t| t.significant && t.refit_distinct == Some(false));
+    let unneeded = tests.iter().any(|t| t.significant && t.refit_needs_effect == Some(false));
     let summary = match tests.iter().find(|t| Some(&t.effect.name) == detected.as_ref()) {
         Some(t) => summary(Some(t), chi2, dof, misfit_p, opts.alpha),
         None if unneeded => format!(

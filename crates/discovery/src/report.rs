@@ -173,6 +173,9 @@ pub fn diagnosis_markdown(d: &Diagnosis) -> String {
             num(t.estimate),
             t.predicted_chi2,
             match (t.refit_chi2, t.refit_value) {
+                (Some(c), Some(v)) if t.refit_needs_effect == Some(false) => {
+                    format!("{c:.1} ({}, not needed)", num(v))
+                }
                 (Some(c), Some(v)) => format!("{c:.1} ({})", num(v)),
                 _ => "—".into(),
             },
