@@ -128,8 +128,13 @@ pub fn discover(
                 break format!("stopped after adding {max_added} effect(s), the limit set");
             }
             None => {
+                let unneeded = step.diagnosis.ranked.iter().any(|t| t.significant);
                 steps.push(step);
-                break "no candidate effect is significant any more".into();
+                break if unneeded {
+                    "no candidate effect is confirmed (the significant ones' refits did not need them)".into()
+                } else {
+                    "no candidate effect is significant any more".into()
+                };
             }
         }
     };
