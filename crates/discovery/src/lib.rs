@@ -43,5 +43,5 @@ pub use error::DiscoveryError;
 pub use fit::{fit, FitOptions, FitReport, Identifiability};
 pub use measurement::{Conditions, Experiment, Measured, MeasurementSet, Observation};
 pub use model_spec::{soil_model, FreeParameter, ModelSpec, ParamSet};
-pub use simulate::{extract, predict, Batch, Engine, Prediction, Simulator};
+pub use simulate::{extract, predict, Batch, Engine, FnSimulator, Prediction, Simulator};
 pub use synth::{synth, Noise};

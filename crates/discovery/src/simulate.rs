@@ -45,6 +45,37 @@ pub trait Simulator: Sync {
     }
 }
 
+/// A simulator from a function of the parameters: the same observations
+/// (in [`MeasurementSet::observations`] order) for every seed, so no
+/// scatter and a smooth χ² (`chaotic` false). For closed forms written to
+/// check the statistics, in tests and tutorials.
+pub struct FnSimulator<F> {
+    /// The name reports give it.
+    pub name: String,
+    /// The observations at a parameter set.
+    pub f: F,
+}
+
+impl<F: Fn(&ParamSet) -> Vec<f64> + Sync> Simulator for FnSimulator<F> {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn chaotic(&self) -> bool {
+        false
+    }
+
+    fn simulate(
+        &self,
+        _: &MeasurementSet,
+        points: &[ParamSet],
+        seeds: &[u64],
+        _: &str,
+    ) -> Result<Batch, DiscoveryError> {
+        Ok(points.iter().map(|p| vec![(self.f)(p); seeds.len()]).collect())
+    }
+}
+
 impl Simulator for ClosedForm {
     fn name(&self) -> String {
         "closed-form surrogate (not the engine)".into()

@@ -7,28 +7,13 @@
 
 use std::path::Path;
 
-use discovery::{
-    fit, Batch, DiscoveryError, FitOptions, MeasurementSet, ModelSpec, ParamSet, Registry, Simulator,
-};
+use discovery::{fit, FitOptions, FnSimulator, MeasurementSet, ModelSpec, ParamSet, Registry};
 
-struct Quadratic;
-
-impl Simulator for Quadratic {
-    fn name(&self) -> String {
-        "20 + 40 μ²".into()
-    }
-
-    fn simulate(
-        &self,
-        _: &MeasurementSet,
-        points: &[ParamSet],
-        seeds: &[u64],
-        _: &str,
-    ) -> Result<Batch, DiscoveryError> {
-        Ok(points
-            .iter()
-            .map(|p| seeds.iter().map(|_| vec![20.0 + 40.0 * p["static_friction"].powi(2)]).collect())
-            .collect())
+/// 20° + 40°·μ², the same for every seed.
+fn quadratic() -> FnSimulator<impl Fn(&ParamSet) -> Vec<f64>> {
+    FnSimulator {
+        name: "20 + 40 μ²".into(),
+        f: |p: &ParamSet| vec![20.0 + 40.0 * p["static_friction"].powi(2)],
     }
 }
 
@@ -44,7 +29,7 @@ fn the_profile_interval_follows_a_non_quadratic_chi2() {
     let reg = Registry::new();
     let model = ModelSpec::load(Path::new("../../data/discovery/base_model.json"), &reg).unwrap();
     let opts = FitOptions { profile: true, ..FitOptions::default() };
-    let f = fit(&Quadratic, &set, &model, &reg, &opts).unwrap();
+    let f = fit(&quadratic(), &set, &model, &reg, &opts).unwrap();
     let p = &f.free[0];
     assert_eq!(p.parameter, "static_friction");
     let best = ((y - 20.0) / 40.0_f64).sqrt();

@@ -14,34 +14,10 @@ use discovery::diagnose::DiagnoseOptions;
 use discovery::*;
 
 /// y₁ = μ, y₂ = μ² + p + 2q, the same for every seed.
-struct Bent;
-
-impl Simulator for Bent {
-    fn name(&self) -> String {
-        "bent closed form".into()
-    }
-
-    fn chaotic(&self) -> bool {
-        false
-    }
-
-    fn simulate(
-        &self,
-        _: &MeasurementSet,
-        points: &[ParamSet],
-        seeds: &[u64],
-        _: &str,
-    ) -> Result<Batch, DiscoveryError> {
-        Ok(points
-            .iter()
-            .map(|p| {
-                let get = |k: &str| p.get(k).copied().unwrap_or(0.0);
-                let mu = get("static_friction");
-                let y = vec![mu, mu * mu + get("plasticity_ratio") + 2.0 * get("radius_spread")];
-                seeds.iter().map(|_| y.clone()).collect()
-            })
-            .collect())
-    }
+fn bent(p: &ParamSet) -> Vec<f64> {
+    let get = |k: &str| p.get(k).copied().unwrap_or(0.0);
+    let mu = get("static_friction");
+    vec![mu, mu * mu + get("plasticity_ratio") + 2.0 * get("radius_spread")]
 }
 
 #[test]
@@ -70,7 +46,8 @@ fn a_fit_stopped_short_is_refitted_from_the_better_point_not_blamed_on_an_effect
         },
         ..Default::default()
     };
-    let r = discover(&Bent, &set, &model, &reg, &opts).unwrap();
+    let bent = FnSimulator { name: "bent closed form".into(), f: bent };
+    let r = discover(&bent, &set, &model, &reg, &opts).unwrap();
     let first = &r.steps[0];
     let d = &first.diagnosis;
     assert!(d.ranked.iter().all(|t| t.significant), "{}", d.summary);
@@ -90,7 +67,7 @@ fn a_fit_stopped_short_is_refitted_from_the_better_point_not_blamed_on_an_effect
     // Without the rule the first refit would have been taken for the
     // effect: the same diagnosis with restarts refused still adds nothing.
     let none = DiscoverOptions { restarts: 0, ..opts };
-    let r0 = discover(&Bent, &set, &model, &reg, &none).unwrap();
+    let r0 = discover(&bent, &set, &model, &reg, &none).unwrap();
     assert!(r0.model.effects.is_empty() && !r0.steps[0].restarted, "{}", r0.stopped);
     assert!(r0.stopped.contains("not need"), "{}", r0.stopped);
 }

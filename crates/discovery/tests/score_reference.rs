@@ -29,36 +29,19 @@ fn reference() -> Reference {
 /// y = intercept + b1·x1 + b2·x2 + φa·s_a + φb·s_b, with b1, b2 read from
 /// `static_friction`, `restitution` and φa, φb from `rolling_friction`,
 /// `radius_spread`.
-struct Linear(Reference);
-
-impl Simulator for Linear {
-    fn name(&self) -> String {
-        "linear".into()
-    }
-    fn simulate(
-        &self,
-        _: &MeasurementSet,
-        points: &[ParamSet],
-        seeds: &[u64],
-        _: &str,
-    ) -> Result<Batch, DiscoveryError> {
-        let r = &self.0;
-        Ok(points
-            .iter()
-            .map(|p| {
-                let y: Vec<f64> = (0..r.y.len())
-                    .map(|k| {
-                        r.intercept
-                            + p["static_friction"] * r.x1[k]
-                            + p["restitution"] * r.x2[k]
-                            + p["rolling_friction"] * r.s_a[k]
-                            + p["radius_spread"] * r.s_b[k]
-                    })
-                    .collect();
-                vec![y; seeds.len()]
+fn linear(r: &Reference) -> FnSimulator<impl Fn(&ParamSet) -> Vec<f64> + '_> {
+    let f = move |p: &ParamSet| {
+        (0..r.y.len())
+            .map(|k| {
+                r.intercept
+                    + p["static_friction"] * r.x1[k]
+                    + p["restitution"] * r.x2[k]
+                    + p["rolling_friction"] * r.s_a[k]
+                    + p["radius_spread"] * r.s_b[k]
             })
-            .collect())
-    }
+            .collect()
+    };
+    FnSimulator { name: "linear".into(), f }
 }
 
 fn data(r: &Reference) -> MeasurementSet {
@@ -94,7 +77,7 @@ fn score_statistic_equals_the_statsmodels_wald_z() {
     .unwrap();
     model.validate("(test)", &reg).unwrap();
     let (z_a, z_b, chi2, beta) = (r.z_a, r.z_b, r.chi2_base, r.beta_base.clone());
-    let sim = Linear(r);
+    let sim = linear(&r);
     let opts = FitOptions {
         seeds: vec![1],
         max_iterations: 200,
