@@ -397,10 +397,13 @@ pub struct Refit {
 /// lies more than 3.84 below the base (the 5 % point of χ² with one degree
 /// of freedom, so not a chance dip of the scatter) and below every refit
 /// that did need its effect (else that effect is the better explanation).
+/// None for a base model without free parameters: there is nothing to
+/// start elsewhere, and its lower χ² is the scatter of a chaotic run.
 pub fn better_start(base_chi2: f64, refits: &[Refit]) -> Option<Vec<(String, f64)>> {
     let needed = refits.iter().filter(|r| r.needs_effect).map(|r| r.chi2).fold(f64::INFINITY, f64::min);
     refits
         .iter()
+        .filter(|r| !r.others.is_empty())
         .filter(|r| !r.needs_effect && r.chi2 < base_chi2 - 3.84 && r.chi2 < needed)
         .min_by(|a, b| a.chi2.total_cmp(&b.chi2))
         .map(|r| r.others.clone())
@@ -473,5 +476,8 @@ mod tests {
         assert_eq!(better_start(14.4, &[refit(11.0, false, 0.9)]), None);
         let two = [refit(9.0, false, 0.8), refit(5.0, false, 0.7)];
         assert_eq!(better_start(14.4, &two), Some(vec![("static_friction".to_string(), 0.7)]));
+        // A base model without free parameters has no start to move.
+        let fixed = [Refit { chi2: 3.6, needs_effect: false, others: Vec::new() }];
+        assert_eq!(better_start(14.4, &fixed), None);
     }
 }

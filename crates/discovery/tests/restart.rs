@@ -64,8 +64,8 @@ fn a_fit_stopped_short_is_refitted_from_the_better_point_not_blamed_on_an_effect
     assert!(last.fit.comparison.chi2 < 1e-3, "χ² = {}", last.fit.comparison.chi2);
     assert!(!last.restarted && last.diagnosis.detected.is_none());
     assert!(r.model.effects.is_empty());
-    // Without the rule the first refit would have been taken for the
-    // effect: the same diagnosis with restarts refused still adds nothing.
+    // With restarts refused, the refit rule alone still keeps the
+    // candidates whose refits did not need them out of the model.
     let none = DiscoverOptions { restarts: 0, ..opts };
     let r0 = discover(&bent, &set, &model, &reg, &none).unwrap();
     assert!(r0.model.effects.is_empty() && !r0.steps[0].restarted, "{}", r0.stopped);
