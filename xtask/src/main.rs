@@ -10,6 +10,7 @@ mod fidelity;
 mod paper_check;
 mod shear;
 mod verify_furrow;
+mod wall_friction;
 
 use clap::{Parser, Subcommand};
 
@@ -41,6 +42,8 @@ enum Command {
     Shear(shear::Shear),
     /// Run the confined compression test once; prints loading and rebound strains.
     Compression(compression::Compression),
+    /// Run the wall friction test once; prints the wall friction angle and adhesion.
+    WallFriction(wall_friction::WallFriction),
     /// Simulate every experiment of a measurement set with a model and
     /// compare: residuals, z-scores, χ²/dof, plots.
     Compare(discover_cmd::ModelData),
@@ -66,6 +69,7 @@ fn main() -> anyhow::Result<()> {
         Command::Collapse(args) => collapse::run(args),
         Command::Shear(args) => shear::run(args),
         Command::Compression(args) => compression::run(args),
+        Command::WallFriction(args) => wall_friction::run(args),
         Command::Compare(args) => discover_cmd::compare(args),
         Command::Fit(args) => discover_cmd::fit(args),
         Command::Diagnose(args) => discover_cmd::diagnose(args),

@@ -3,8 +3,9 @@
 
 use dem_contact::ContactLaw;
 use scenarios::{
-    run_collapse_with, run_compression_with, run_furrow_with, run_shear_with, CollapseConfig,
-    CompressionConfig, FurrowConfig, Observables, Provenance, ShearConfig, SoilModel,
+    run_collapse_with, run_compression_with, run_furrow_with, run_shear_with, run_wall_friction_with,
+    CollapseConfig, CompressionConfig, FurrowConfig, Observables, Provenance, ShearConfig, SoilModel,
+    WallFrictionConfig,
 };
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -45,6 +46,8 @@ pub enum Scenario {
     Shear(ShearConfig),
     /// The confined compression test.
     Compression(CompressionConfig),
+    /// The wall friction test (the soil sliding on the wall material).
+    WallFriction(WallFrictionConfig),
     /// A closed-form angle of repose (see [`SyntheticAngle`]): tests the
     /// pipeline's statistics and bookkeeping in milliseconds.
     Synthetic(SyntheticAngle),
@@ -147,6 +150,7 @@ impl RunSpec {
             Scenario::Furrow(c) => (c.particles, c.particle_radius),
             Scenario::Shear(c) => (c.particles, c.particle_radius),
             Scenario::Compression(c) => (c.particles, c.particle_radius),
+            Scenario::WallFriction(c) => (c.particles, c.particle_radius),
             Scenario::Synthetic(_) => return 0.0,
         };
         let dt = dem_contact::rayleigh_time_step(&self.model.soil, radius).unwrap_or(0.0);
@@ -179,6 +183,9 @@ impl RunSpec {
             Scenario::Shear(c) => run_shear_with(&self.model, extra, c, self.seed).map_err(wrap)?,
             Scenario::Compression(c) => {
                 run_compression_with(&self.model, extra, c, self.seed).map_err(wrap)?
+            }
+            Scenario::WallFriction(c) => {
+                run_wall_friction_with(&self.model, extra, c, self.seed).map_err(wrap)?
             }
             Scenario::Synthetic(a) => a.run(&self.model, self.seed),
         };

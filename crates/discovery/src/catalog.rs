@@ -17,6 +17,8 @@ pub enum ScenarioKind {
     Furrow,
     /// Confined (oedometer) compression, loading and unloading.
     Compression,
+    /// Wall friction test: the soil sliding on a plate of the wall material.
+    WallFriction,
 }
 
 impl ScenarioKind {
@@ -27,6 +29,7 @@ impl ScenarioKind {
             ScenarioKind::Shear => "shear",
             ScenarioKind::Furrow => "furrow",
             ScenarioKind::Compression => "compression",
+            ScenarioKind::WallFriction => "wall_friction",
         }
     }
 }
@@ -104,6 +107,17 @@ const COMPRESSION: &[ObservableInfo] = &[
     profile("loading_strain", "Pa", "", "vertical strain versus the stress of each loading stage"),
 ];
 
+const WALL_FRICTION: &[ObservableInfo] = &[
+    scalar("wall_friction_angle", "deg", "slope of the wall yield locus (soil sliding on the wall material)"),
+    scalar("wall_adhesion", "Pa", "intercept of the wall yield locus"),
+    profile(
+        "wall_shear_stress",
+        "Pa",
+        "Pa",
+        "steady shear stress on the plate versus the normal stress on the lid",
+    ),
+];
+
 /// The observables of a scenario.
 pub fn observables(kind: ScenarioKind) -> &'static [ObservableInfo] {
     match kind {
@@ -111,6 +125,7 @@ pub fn observables(kind: ScenarioKind) -> &'static [ObservableInfo] {
         ScenarioKind::Shear => SHEAR,
         ScenarioKind::Furrow => FURROW,
         ScenarioKind::Compression => COMPRESSION,
+        ScenarioKind::WallFriction => WALL_FRICTION,
     }
 }
 

@@ -19,7 +19,9 @@
 //!   c_B = 3 kPa·(v/0.02)/(1 + v/0.02), strong in a heap (steep convex
 //!   crest, short run-out) as well as in the shear box;
 //! * wall friction (Δμ_w) steepens a heap in proportion to 1/box width and
-//!   adds steel-soil drag on the opener;
+//!   adds steel-soil drag on the opener; on the wall friction test's plate
+//!   the mobilised coefficient is 0.8(μ + Δμ_w)(1 + 0.5μ_r)/1.05 (spheres
+//!   partly roll), with a third of the bridge's cohesion as adhesion;
 //! * polydispersity (s) packs the soil denser (packing 0.6 + 0.12s): a
 //!   heavier bulk, more draught, a shorter run-out, and interlocking in
 //!   the shear box (+0.25s on tan φ there);
@@ -66,6 +68,7 @@ pub struct ClosedForm {
 }
 
 struct Bulk {
+    mu: f64,
     tan_phi: f64,
     tan_heap: f64,
     c_bridge: f64,
@@ -92,6 +95,7 @@ impl Bulk {
         let spread = g("radius_spread").max(0.0);
         let common = 0.3 + 0.5 * mu / (1.0 + mu) + 0.04 * gamma;
         Self {
+            mu,
             tan_phi: common + 0.2 * mr / (1.0 + 3.0 * mr) + 0.25 * spread,
             tan_heap: common + 1.2 * mr / (1.0 + 3.0 * mr),
             c_bridge: 3000.0 * v / (1.0 + v) * g("bridge_surface_tension") / 0.072,
@@ -234,6 +238,18 @@ impl ClosedForm {
                     "rebound_strain" => rebound,
                     "rebound_ratio" => rebound / loading(top),
                     _ => loading(x),
+                }
+            }
+            ScenarioKind::WallFriction => {
+                // Spheres partly roll on the plate: the mobilised wall
+                // coefficient is below the contact's, less so where rolling
+                // resistance locks them.
+                let tan_w = 0.8 * (b.mu + b.wall).max(0.0) * (1.0 + 0.5 * b.rolling) / (1.0 + 0.5 * 0.1);
+                let adhesion = 0.3 * b.c_bridge;
+                match name {
+                    "wall_friction_angle" => tan_w.atan().to_degrees(),
+                    "wall_adhesion" => adhesion,
+                    _ => adhesion + tan_w * x,
                 }
             }
             ScenarioKind::Furrow => {

@@ -46,9 +46,9 @@ pub struct Experiment {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Conditions {
-    /// Shear: the normal stresses of the tests; compression: the loading
-    /// stages, increasing, the sample seated at a quarter of the lowest
-    /// (kPa; applied).
+    /// Shear and wall friction: the normal stresses of the tests;
+    /// compression: the loading stages, increasing, the sample seated at a
+    /// quarter of the lowest (kPa; applied).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub normal_stresses_kpa: Option<Vec<f64>>,
     /// Furrow: opener speed (m/s; applied).
@@ -343,7 +343,7 @@ impl Conditions {
                 Ok(())
             }
         };
-        if kind != ScenarioKind::Compression {
+        if !matches!(kind, ScenarioKind::Compression | ScenarioKind::WallFriction) {
             only("normal_stresses_kpa", self.normal_stresses_kpa.is_some(), ScenarioKind::Shear)?;
         }
         only("opener_speed", self.opener_speed.is_some(), ScenarioKind::Furrow)?;

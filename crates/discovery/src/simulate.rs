@@ -4,7 +4,9 @@
 //! scatter of every observation of a measurement set.
 
 use calibration::{fidelity_name, CalibError, RunSpec, Runner, Scenario, UserEffectValue};
-use scenarios::{CollapseConfig, CompressionConfig, Fidelity, FurrowConfig, Observables, ShearConfig};
+use scenarios::{
+    CollapseConfig, CompressionConfig, Fidelity, FurrowConfig, Observables, ShearConfig, WallFrictionConfig,
+};
 
 use crate::catalog::ScenarioKind;
 use crate::closed_form::ClosedForm;
@@ -163,6 +165,13 @@ impl Engine<'_> {
                     c = c.with_stresses(s.iter().map(|v| v * 1e3).collect());
                 }
                 Scenario::Compression(c)
+            }
+            ScenarioKind::WallFriction => {
+                let mut c = WallFrictionConfig::preset(self.fidelity);
+                if let Some(s) = &e.conditions.normal_stresses_kpa {
+                    c.normal_stresses = s.iter().map(|v| v * 1e3).collect();
+                }
+                Scenario::WallFriction(c)
             }
             ScenarioKind::Furrow => {
                 let mut c = FurrowConfig::preset(self.fidelity);

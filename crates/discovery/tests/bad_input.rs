@@ -265,6 +265,39 @@ fn compression_stages_are_checked_and_set_the_scenario() {
     }
 }
 
+#[test]
+fn wall_friction_tests_take_stresses_and_check_units() {
+    let set = |conditions: serde_json::Value, unit: &str| {
+        serde_json::json!({
+            "description": "test",
+            "experiments": [{ "name": "plate", "scenario": "wall_friction", "conditions": conditions,
+                "observables": [{ "name": "wall_friction_angle", "unit": unit, "value": 12.0, "uncertainty": 0.5 }] }]
+        })
+    };
+    let e = load_err(set(serde_json::json!({}), "Pa"));
+    assert!(e.contains("plate") && e.contains("wall_friction_angle") && e.contains("deg"), "{e}");
+    let e = load_err(set(serde_json::json!({ "normal_stresses_kpa": [2.0, -4.0] }), "deg"));
+    assert!(e.contains("plate") && e.contains("normal_stresses_kpa") && e.contains("positive"), "{e}");
+    let e = load_err(set(serde_json::json!({ "side_walls": true, "box_width_mm": 25.0 }), "deg"));
+    assert!(e.contains("box_width_mm") && e.contains("collapse"), "{e}");
+    // Accepted stresses become the engine's (in any order: each is a fresh specimen).
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "meas.json",
+        set(serde_json::json!({ "normal_stresses_kpa": [8.0, 2.0, 4.0] }), "deg"),
+    );
+    let m = MeasurementSet::load(&p).unwrap();
+    let registry = Registry::new();
+    let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
+    let runner = calibration::Runner::new(cache, 1, &calibration::Silent, None).unwrap();
+    let engine = Engine { runner: &runner, fidelity: scenarios::Fidelity::Test, registry: &registry };
+    match engine.scenario(&m.experiments[0]) {
+        calibration::Scenario::WallFriction(c) => assert_eq!(c.normal_stresses, vec![8e3, 2e3, 4e3]),
+        other => panic!("not a wall friction test: {other:?}"),
+    }
+}
+
 /// A simulator that refuses every batch holding a point with friction above
 /// 0.75 (as the engine refuses a slice too narrow for a model's
 /// interaction range), else 20° + 40°·μ².

@@ -30,7 +30,9 @@ use serde::{Deserialize, Serialize};
 use crate::checks::bad;
 use crate::collapse::Fidelity;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::sample_cell::{check_cell, check_material, in_cell, prepare, switch_on, Cell, Sample, Servo};
+use crate::sample_cell::{
+    check_cell, check_material, in_cell, prepare, switch_on, Cell, Rings, Sample, Servo,
+};
 use crate::shear::CohesionFrom;
 use crate::soil::SoilModel;
 use crate::ScenarioError;
@@ -195,6 +197,7 @@ pub fn run_compression_with<X: ContactLaw + Copy>(
         particle_radius: cfg.particle_radius,
         particles: cfg.particles,
         travel: 0.0,
+        rings: Rings::Split,
         settle: cfg.settle,
         settle_max_time: cfg.settle_max_time,
         time_step: cfg.time_step,

@@ -12,8 +12,9 @@
 //! of repose depends on how it is measured as much as on the soil.
 //!
 //! Scenarios: the lateral-wall collapse ([`run_collapse`]), the soil-bin
-//! furrow ([`run_furrow`]), the direct shear test ([`run_shear`]) and the
-//! confined compression test ([`run_compression`]), with
+//! furrow ([`run_furrow`]), the direct shear test ([`run_shear`]), the
+//! confined compression test ([`run_compression`]) and the wall friction
+//! test ([`run_wall_friction`]), with
 //! their measurements: the heap's slope
 //! (`surface.rs`), furrow width and depth from a cross-section
 //! ([`measure_section`], the paper's Fig. 10 and Eq. 8), and the
@@ -30,6 +31,7 @@ mod sample_cell;
 mod shear;
 mod soil;
 mod surface;
+mod wall_friction;
 
 pub use collapse::{run_collapse, run_collapse_with, CohesiveSlice, CollapseConfig, Fidelity, Release};
 pub use compression::{run_compression, run_compression_with, CompressionConfig};
@@ -40,6 +42,7 @@ pub use observables::{Observables, Profile, Provenance, Scalar};
 pub use shear::{overlap_area, run_shear, run_shear_with, CohesionFrom, ShearConfig};
 pub use soil::{SoilModel, MIRROR, SCALED_SIDE, SOIL, WALL};
 pub use surface::{ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile};
+pub use wall_friction::{run_wall_friction, run_wall_friction_with, WallFrictionConfig};
 
 use thiserror::Error;
 

@@ -1,8 +1,9 @@
-//! The cylindrical sample cell that the direct shear and the confined
-//! compression tests share: two rings (triangle-mesh prisms meeting at
-//! mid-height without a gap) on a floor plane, filled by the factory and
-//! settled under gravity, and a lid plane held at a normal stress by a
-//! servo.
+//! The cylindrical sample cell that the direct shear, the confined
+//! compression and the wall friction tests share: two rings (triangle-mesh
+//! prisms meeting at mid-height without a gap) on a floor plane, or one
+//! ring standing just above it (the wall friction test's, whose floor is
+//! the plate under test), filled by the factory and settled under gravity,
+//! and a lid plane held at a normal stress by a servo.
 //!
 //! Preparation: the factory fills a square prism around the rings at a
 //! packing of 0.3 and the particles outside the circle are left out; the
@@ -43,6 +44,8 @@ pub(crate) struct Cell {
     pub particles: usize,
     /// Room left along +x for the lower ring to move into (m).
     pub travel: f64,
+    /// The rings around the sample.
+    pub rings: Rings,
     /// Settle detector after filling.
     pub settle: SettleDetector,
     /// Longest settling after filling (s).
@@ -51,11 +54,27 @@ pub(crate) struct Cell {
     pub time_step: Option<f64>,
 }
 
+/// The rings around a cell's sample.
+#[derive(Clone, Copy)]
+pub(crate) enum Rings {
+    /// Two rings meeting at mid-height without a gap, the lower one
+    /// reaching just below the floor (the shear box, the oedometer).
+    Split,
+    /// One ring over the whole height, its lower edge `gap` (m) above the
+    /// floor, so that the floor can slide under the sample without
+    /// touching the ring (the wall friction tester).
+    Single {
+        /// Height of the ring's lower edge above the floor (m).
+        gap: f64,
+    },
+}
+
 /// A prepared sample and the indices of its walls.
 pub(crate) struct Sample<L: ContactLaw> {
     pub sim: Simulation<L>,
     pub floor: usize,
-    pub lower: usize,
+    /// The lower ring ([`Rings::Split`] only).
+    pub lower: Option<usize>,
     pub upper: usize,
     pub lid: usize,
     /// Whether the model's cohesion is still to be switched on once the
@@ -200,8 +219,19 @@ pub(crate) fn prepare<X: ContactLaw + Copy>(
     specs.truncate(cell.particles);
     sim.add_particles(&specs)?;
     let floor = sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
-    let lower = sim.add_wall(Wall::mesh("lower ring", ring(rad, -0.002, 0.5 * h, cell.facets)?, WALL))?;
-    let upper = sim.add_wall(Wall::mesh("upper ring", ring(rad, 0.5 * h, top, cell.facets)?, WALL))?;
+    let (lower, upper) = match cell.rings {
+        Rings::Split => {
+            let lower =
+                sim.add_wall(Wall::mesh("lower ring", ring(rad, -0.002, 0.5 * h, cell.facets)?, WALL))?;
+            (
+                Some(lower),
+                sim.add_wall(Wall::mesh("upper ring", ring(rad, 0.5 * h, top, cell.facets)?, WALL))?,
+            )
+        }
+        Rings::Single { gap } => {
+            (None, sim.add_wall(Wall::mesh("ring", ring(rad, gap, top, cell.facets)?, WALL))?)
+        }
+    };
     let lid = sim.add_wall(Wall::plane("lid", Vec3::new(0.0, 0.0, top), -Vec3::z(), WALL))?;
     cell.settle.run_until_settled(&mut sim, 100, 0.05, cell.settle_max_time)?;
     if from == CohesionFrom::Settled {

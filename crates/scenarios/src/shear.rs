@@ -42,7 +42,9 @@ use crate::checks::bad;
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::sample_cell::{check_cell, check_material, in_cell, prepare, switch_on, Cell, Sample, Servo};
+use crate::sample_cell::{
+    check_cell, check_material, in_cell, prepare, switch_on, Cell, Rings, Sample, Servo,
+};
 use crate::soil::SoilModel;
 use crate::ScenarioError;
 
@@ -234,12 +236,14 @@ fn shear_one<X: ContactLaw + Copy>(
         particle_radius: cfg.particle_radius,
         particles: cfg.particles,
         travel: cfg.shear_displacement,
+        rings: Rings::Split,
         settle: cfg.settle,
         settle_max_time: cfg.settle_max_time,
         time_step: cfg.time_step,
     };
     let Sample { mut sim, floor, lower, upper, lid, cohesion_pending } =
         prepare(model, extra, &cell, cfg.cohesion_from, seed)?;
+    let lower = lower.expect("a split box has a lower ring");
     let servo =
         Servo { speed: cfg.servo_speed, tolerance: cfg.servo_tolerance, control_every: cfg.control_every };
     let area0 = std::f64::consts::PI * rad * rad;
