@@ -119,6 +119,11 @@ pub struct Synth {
     /// Noise on angles (deg).
     #[arg(long, default_value_t = 1.0)]
     angle_noise: f64,
+    /// Smallest noise on a stress (Pa): the load cell's resolution over the
+    /// sample's area. The default, 200 Pa, suits a shear box at 100-400 kPa;
+    /// tests at a few kPa need a finer one (`docs/discovery.md`).
+    #[arg(long, default_value_t = 200.0)]
+    stress_floor_pa: f64,
     /// Output measurement file.
     #[arg(long)]
     out: PathBuf,
@@ -242,7 +247,17 @@ pub fn synth(a: Synth) -> anyhow::Result<()> {
         let truth = ModelSpec::load(&a.truth, reg)?;
         let plan: Plan = calibration::read_json(&a.experiments)?;
         plan.validate(&a.experiments.display().to_string())?;
-        let noise = Noise { relative: a.noise, angle_deg: a.angle_noise, ..Noise::default() };
+        anyhow::ensure!(
+            a.stress_floor_pa.is_finite() && a.stress_floor_pa > 0.0,
+            "--stress-floor-pa: {} must be > 0",
+            a.stress_floor_pa
+        );
+        let noise = Noise {
+            relative: a.noise,
+            angle_deg: a.angle_noise,
+            stress_pa: a.stress_floor_pa,
+            ..Noise::default()
+        };
         let set = discovery::synth(sim, &truth, &plan, a.seed, &noise, reg)?;
         report::write_json(&a.out, &set).with_context(|| format!("writing {}", a.out.display()))?;
         println!("wrote {} ({} observations)", a.out.display(), set.observations().len());
