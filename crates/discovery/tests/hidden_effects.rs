@@ -192,3 +192,33 @@ fn plasticity_is_found_once_a_compression_test_joins_the_heap() {
     let p = last.fit.free.iter().find(|p| p.parameter == effect.parameter).unwrap();
     assert!(p.ci95.0 <= 0.4 && 0.4 <= p.ci95.1, "λ_p = {} ± {}", p.value, p.se);
 }
+
+/// Slick walls (particle-wall friction 0.25 below the soil's 0.5) with the
+/// wall friction test beside the heaps and the shear box: found first,
+/// added, both frictions recovered. On the surrogate the walls are found
+/// without the plate too (its walled heap's 1/width term gives them away;
+/// measured: friction se 0.052 without the plate, 0.032 with it); the
+/// engine's runs are in `docs/discovery.md`. This checks the surrogate's
+/// wall friction test and the plan file.
+#[test]
+fn slick_walls_are_found_with_a_wall_friction_test_in_the_plan() {
+    let reg = Registry::new();
+    let sim = ClosedForm::default();
+    let f = "plan_collapse_walls_shear_wallfriction_test.json";
+    let plan: Plan = calibration::read_json(Path::new(&format!("../../data/discovery/{f}"))).unwrap();
+    plan.validate(f).unwrap();
+    assert!(plan.experiments.iter().any(|e| e.scenario == discovery::ScenarioKind::WallFriction));
+    let base = ModelSpec::load(Path::new("../../data/discovery/base_model_soft_fit.json"), &reg).unwrap();
+    let truth = ModelSpec::load(Path::new("../../data/discovery/truth_wall_slick_soft.json"), &reg).unwrap();
+    let data = synth(&sim, &truth, &plan, 1, &Noise::default(), &reg).unwrap();
+    let r = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
+    let first = &r.steps[0];
+    assert_eq!(first.diagnosis.ranked[0].effect.name, "wall_friction", "{}", first.diagnosis.summary);
+    assert!(r.model.effects.contains(&"wall_friction".to_string()), "{}", r.stopped);
+    let last = r.steps.last().unwrap();
+    assert!(last.fit.comparison.p_value > 1e-3, "final χ²/dof {:.2}", last.fit.comparison.chi2_per_dof);
+    for (name, want) in [("wall_friction_offset", -0.25), ("static_friction", 0.5)] {
+        let p = last.fit.free.iter().find(|p| p.parameter == name).unwrap();
+        assert!(p.ci95.0 <= want && want <= p.ci95.1, "{name} = {} ± {} (truth {want})", p.value, p.se);
+    }
+}

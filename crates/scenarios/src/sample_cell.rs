@@ -132,8 +132,6 @@ pub(crate) fn check_cell(
     Ok(())
 }
 
-/// A ring of `n` flat facets, inner radius `radius` at the vertices, from
-/// z0 to z1, centred on the z axis.
 /// The model as the cell sees it: its walls (rings, floor, lid) in
 /// `material`, the soil-wall coefficients the model's own; `None`: the
 /// model's wall material.
@@ -152,6 +150,8 @@ pub(crate) fn check_material(field: &str, material: &Option<Material>) -> Result
     }
 }
 
+/// A ring of `n` flat facets, inner radius `radius` at the vertices, from
+/// z0 to z1, centred on the z axis.
 fn ring(radius: f64, z0: f64, z1: f64, n: usize) -> Result<TriMesh, ScenarioError> {
     let p = |k: usize, z: f64| {
         let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
