@@ -420,13 +420,22 @@ fn summary(detected: Option<&CandidateTest>, chi2: f64, dof: usize, p: f64, alph
                 .map(|e| format!("{} (z = {:+.1})", e.0, e.1))
                 .collect();
             let (after, value) = match (t.refit_chi2, t.refit_value) {
-                (Some(c), Some(v)) => (format!("{c:.1} (refitted)"), v),
-                _ => (format!("about {:.1} (linearised)", t.predicted_chi2), t.estimate),
+                (Some(c), Some(v)) if c > chi2 => (
+                    format!(
+                        "leaves χ² at {c:.1} (refitted), above the base's {chi2:.1} ({dof} dof): the refit stopped \
+                         short on a rugged χ² or against its parameter's range"
+                    ),
+                    v,
+                ),
+                (Some(c), Some(v)) => (format!("lowers χ² from {chi2:.1} ({dof} dof) to {c:.1} (refitted)"), v),
+                _ => (
+                    format!("lowers χ² from {chi2:.1} ({dof} dof) to about {:.1} (linearised)", t.predicted_chi2),
+                    t.estimate,
+                ),
             };
             format!(
-                "The residuals point to {} ({}): p = {:.2e}, Holm-adjusted {:.2e} < {alpha}. Adding it lowers \
-                 χ² from {chi2:.1} ({dof} dof) to {after}, with {} ≈ {:.3}. The observables whose residual pattern \
-                 it matches: {}.",
+                "The residuals point to {} ({}): p = {:.2e}, Holm-adjusted {:.2e} < {alpha}. Adding it {after}, \
+                 with {} ≈ {:.3}. The observables whose residual pattern it matches: {}.",
                 t.effect.name,
                 t.effect.about,
                 t.p_value,
@@ -453,6 +462,41 @@ mod tests {
 
     fn refit(chi2: f64, needs_effect: bool, mu: f64) -> Refit {
         Refit { chi2, needs_effect, others: vec![("static_friction".into(), mu)] }
+    }
+
+    /// The sentence for a person says "lowers" only when the refit did:
+    /// session 15's smooth-wall run refitted to χ² 62.4 from a base of
+    /// 54.8 (against the offset's range bound) and was told "lowers".
+    #[test]
+    fn the_summary_says_whether_the_refit_lowered_the_misfit() {
+        let effect =
+            crate::effects::builtin_effects().into_iter().find(|e| e.name == "wall_friction").unwrap();
+        let mut t = CandidateTest {
+            effect,
+            statistic: -3.05,
+            p_value: 2.29e-3,
+            p_adjusted: 9.16e-3,
+            significant: true,
+            estimate: -0.0592,
+            predicted_chi2: 45.5,
+            distinct_fraction: 0.43,
+            evidence: vec![("wall-friction / wall_shear_stress @ 8000.0000".into(), 4.4, 0.5)],
+            refit_chi2: Some(62.4),
+            refit_value: Some(-0.4352),
+            refit_needs_effect: Some(true),
+            error: None,
+        };
+        let s = summary(Some(&t), 54.8, 23, 2.05e-4, 0.05);
+        assert!(
+            s.contains("leaves χ² at 62.4 (refitted), above the base's 54.8") && !s.contains("lowers"),
+            "{s}"
+        );
+        t.refit_chi2 = Some(30.1);
+        let s = summary(Some(&t), 54.8, 23, 2.05e-4, 0.05);
+        assert!(s.contains("lowers χ² from 54.8 (23 dof) to 30.1 (refitted)"), "{s}");
+        t.refit_chi2 = None;
+        let s = summary(Some(&t), 54.8, 23, 2.05e-4, 0.05);
+        assert!(s.contains("to about 45.5 (linearised)"), "{s}");
     }
 
     /// The engine's hidden-JKR runs at `test` fidelity (session 14). Round

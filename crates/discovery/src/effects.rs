@@ -94,7 +94,11 @@ pub fn builtin_effects() -> Vec<EffectInfo> {
             "wall_friction_offset",
             "",
             0.15,
-            (-0.45, 0.6),
+            // Down to −0.9: with the base models' friction up to 1.0 the wall
+            // may go to zero (the model clamps μ + Δμ_w at 0). At −0.45 a
+            // smooth wall's refit (μ 0.56, truth 0.5 over μ_w 0.1) sat on
+            // the bound with χ² falling beyond it (`docs/discovery.md`).
+            (-0.9, 0.6),
             true,
             "particle-wall friction differing from particle-particle friction by this offset",
         ),
