@@ -11,6 +11,26 @@ pub(crate) fn bad<T>(field: &str, reason: String) -> Result<T, ScenarioError> {
     Err(ScenarioError::Config { field: field.into(), reason })
 }
 
+/// At least two normal stresses (Pa), each finite and positive; `line`
+/// names what is fitted through them in the message.
+pub(crate) fn normal_stresses(stresses: &[f64], line: &str) -> Result<(), ScenarioError> {
+    if stresses.len() < 2 {
+        return bad("normal_stresses", format!("at least two are needed for a {line}"));
+    }
+    if let Some((i, s)) = stresses.iter().enumerate().find(|(_, s)| !(s.is_finite() && **s > 0.0)) {
+        return bad(&format!("normal_stresses[{i}]"), format!("{s} Pa must be > 0"));
+    }
+    Ok(())
+}
+
+/// Every named value is finite and positive.
+pub(crate) fn positive(fields: &[(&str, f64)]) -> Result<(), ScenarioError> {
+    match fields.iter().find(|(_, x)| !(x.is_finite() && *x > 0.0)) {
+        Some((name, x)) => bad(name, format!("{x} must be > 0")),
+        None => Ok(()),
+    }
+}
+
 /// The particle radius is positive and every named extent exceeds a
 /// particle diameter.
 pub(crate) fn radius_and_extents(r: f64, extents: &[(&str, f64)]) -> Result<(), ScenarioError> {

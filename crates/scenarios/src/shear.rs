@@ -38,7 +38,7 @@ use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
 
-use crate::checks::bad;
+use crate::checks::{bad, normal_stresses, positive};
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
@@ -176,24 +176,13 @@ impl ShearConfig {
     /// Checks the set-up; errors name the field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         check_cell(self.particle_radius, self.diameter, self.height, self.facets, self.particles, "box")?;
-        if self.normal_stresses.len() < 2 {
-            return bad("normal_stresses", "at least two are needed for a Mohr-Coulomb line".into());
-        }
-        if let Some((i, s)) =
-            self.normal_stresses.iter().enumerate().find(|(_, s)| !(s.is_finite() && **s > 0.0))
-        {
-            return bad(&format!("normal_stresses[{i}]"), format!("{s} Pa must be > 0"));
-        }
-        for (name, x) in [
+        normal_stresses(&self.normal_stresses, "Mohr-Coulomb line")?;
+        positive(&[
             ("shear_speed", self.shear_speed),
             ("shear_displacement", self.shear_displacement),
             ("servo_speed", self.servo_speed),
             ("servo_tolerance", self.servo_tolerance),
-        ] {
-            if !(x.is_finite() && x > 0.0) {
-                return bad(name, format!("{x} must be > 0"));
-            }
-        }
+        ])?;
         if self.shear_displacement >= 0.5 * self.diameter {
             return bad("shear_displacement", "must stay below half the diameter".into());
         }

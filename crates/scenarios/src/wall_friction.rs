@@ -37,7 +37,7 @@ use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
 
-use crate::checks::bad;
+use crate::checks::{bad, normal_stresses, positive};
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
@@ -153,24 +153,13 @@ impl WallFrictionConfig {
                 ),
             );
         }
-        if self.normal_stresses.len() < 2 {
-            return bad("normal_stresses", "at least two are needed for a wall yield locus".into());
-        }
-        if let Some((i, s)) =
-            self.normal_stresses.iter().enumerate().find(|(_, s)| !(s.is_finite() && **s > 0.0))
-        {
-            return bad(&format!("normal_stresses[{i}]"), format!("{s} Pa must be > 0"));
-        }
-        for (name, x) in [
+        normal_stresses(&self.normal_stresses, "wall yield locus")?;
+        positive(&[
             ("plate_speed", self.plate_speed),
             ("plate_displacement", self.plate_displacement),
             ("servo_speed", self.servo_speed),
             ("servo_tolerance", self.servo_tolerance),
-        ] {
-            if !(x.is_finite() && x > 0.0) {
-                return bad(name, format!("{x} must be > 0"));
-            }
-        }
+        ])?;
         if self.control_every == 0 {
             return bad("control_every", "must be > 0".into());
         }
