@@ -234,6 +234,18 @@ fn a_set_up_without_observables_is_not_simulated() {
     assert_eq!(std::fs::read_dir(dir.path().join("jobs")).unwrap().count(), 2);
 }
 
+/// The engine's `test` scenario for the first experiment of a measurement
+/// set given as JSON.
+fn engine_scenario(set: serde_json::Value) -> calibration::Scenario {
+    let dir = tempfile::tempdir().unwrap();
+    let m = MeasurementSet::load(&write(dir.path(), "meas.json", set)).unwrap();
+    let registry = Registry::new();
+    let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
+    let runner = calibration::Runner::new(cache, 1, &calibration::Silent, None).unwrap();
+    let engine = Engine { runner: &runner, fidelity: scenarios::Fidelity::Test, registry: &registry };
+    engine.scenario(&m.experiments[0])
+}
+
 #[test]
 fn compression_stages_are_checked_and_set_the_scenario() {
     let set = |conditions: serde_json::Value| {
@@ -248,15 +260,7 @@ fn compression_stages_are_checked_and_set_the_scenario() {
     let e = load_err(set(serde_json::json!({ "opener_speed": 1.0 })));
     assert!(e.contains("opener_speed") && e.contains("furrow"), "{e}");
     // Accepted stages become the engine's loading stages, seated at a quarter of the lowest.
-    let dir = tempfile::tempdir().unwrap();
-    let p =
-        write(dir.path(), "meas.json", set(serde_json::json!({ "normal_stresses_kpa": [2.0, 4.0, 8.0] })));
-    let m = MeasurementSet::load(&p).unwrap();
-    let registry = Registry::new();
-    let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
-    let runner = calibration::Runner::new(cache, 1, &calibration::Silent, None).unwrap();
-    let engine = Engine { runner: &runner, fidelity: scenarios::Fidelity::Test, registry: &registry };
-    match engine.scenario(&m.experiments[0]) {
+    match engine_scenario(set(serde_json::json!({ "normal_stresses_kpa": [2.0, 4.0, 8.0] }))) {
         calibration::Scenario::Compression(c) => {
             assert_eq!(c.stresses, vec![2e3, 4e3, 8e3]);
             assert_eq!(c.seating_stress, 500.0);
@@ -281,18 +285,7 @@ fn wall_friction_tests_take_stresses_and_check_units() {
     let e = load_err(set(serde_json::json!({ "side_walls": true, "box_width_mm": 25.0 }), "deg"));
     assert!(e.contains("box_width_mm") && e.contains("collapse"), "{e}");
     // Accepted stresses become the engine's (in any order: each is a fresh specimen).
-    let dir = tempfile::tempdir().unwrap();
-    let p = write(
-        dir.path(),
-        "meas.json",
-        set(serde_json::json!({ "normal_stresses_kpa": [8.0, 2.0, 4.0] }), "deg"),
-    );
-    let m = MeasurementSet::load(&p).unwrap();
-    let registry = Registry::new();
-    let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
-    let runner = calibration::Runner::new(cache, 1, &calibration::Silent, None).unwrap();
-    let engine = Engine { runner: &runner, fidelity: scenarios::Fidelity::Test, registry: &registry };
-    match engine.scenario(&m.experiments[0]) {
+    match engine_scenario(set(serde_json::json!({ "normal_stresses_kpa": [8.0, 2.0, 4.0] }), "deg")) {
         calibration::Scenario::WallFriction(c) => assert_eq!(c.normal_stresses, vec![8e3, 2e3, 4e3]),
         other => panic!("not a wall friction test: {other:?}"),
     }
