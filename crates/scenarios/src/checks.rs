@@ -31,6 +31,15 @@ pub(crate) fn positive(fields: &[(&str, f64)]) -> Result<(), ScenarioError> {
     }
 }
 
+/// A servo's integral time (`servo_integral_time`), where one is given,
+/// is finite and positive.
+pub(crate) fn integral_time(t: Option<f64>) -> Result<(), ScenarioError> {
+    match t {
+        Some(x) => positive(&[("servo_integral_time", x)]),
+        None => Ok(()),
+    }
+}
+
 /// The particle radius is positive and every named extent exceeds a
 /// particle diameter.
 pub(crate) fn radius_and_extents(r: f64, extents: &[(&str, f64)]) -> Result<(), ScenarioError> {

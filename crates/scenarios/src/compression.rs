@@ -27,7 +27,7 @@ use dem_contact::{ContactLaw, Material};
 use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::bad;
+use crate::checks::{bad, integral_time, positive};
 use crate::collapse::Fidelity;
 use crate::observables::{Observables, Profile, Provenance};
 use crate::sample_cell::{
@@ -61,6 +61,13 @@ pub struct CompressionConfig {
     pub servo_speed: f64,
     /// A hold ends within this relative error of its stress. Presets: 0.02.
     pub servo_tolerance: f64,
+    /// Integral time of the servo's PI law (s): the lid speed is
+    /// `v_max · clamp(e + ∫e dt / T_i, −1, 1)`, which removes the lag of a
+    /// purely proportional servo behind a sample that keeps contracting or
+    /// dilating (`docs/shear.md`). `None`: proportional only. Presets, and
+    /// when a file omits it: `None` (then not written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_integral_time: Option<f64>,
     /// Steps between servo updates. Presets: 10.
     pub control_every: u64,
     /// Settle detector after filling. Presets: spin counted, as the shear
@@ -111,6 +118,7 @@ impl CompressionConfig {
             hold_max_time: 1.0,
             time_step: None,
             cell_material: Some(Material::steel()),
+            servo_integral_time: None,
             cohesion_from: CohesionFrom::Consolidated,
         };
         match f {
@@ -154,16 +162,13 @@ impl CompressionConfig {
             }
             last = s;
         }
-        for (name, x) in [
+        positive(&[
             ("servo_speed", self.servo_speed),
             ("servo_tolerance", self.servo_tolerance),
             ("settle_max_time", self.settle_max_time),
             ("hold_max_time", self.hold_max_time),
-        ] {
-            if !(x.is_finite() && x > 0.0) {
-                return bad(name, format!("{x} must be > 0"));
-            }
-        }
+        ])?;
+        integral_time(self.servo_integral_time)?;
         if self.control_every == 0 {
             return bad("control_every", "must be > 0".into());
         }
@@ -204,10 +209,10 @@ pub fn run_compression_with<X: ContactLaw + Copy>(
     };
     let Sample { mut sim, lid, cohesion_pending, .. } =
         prepare(model, extra, &cell, cfg.cohesion_from, seed)?;
-    let servo =
-        Servo { speed: cfg.servo_speed, tolerance: cfg.servo_tolerance, control_every: cfg.control_every };
+    let mut servo =
+        Servo::new(cfg.servo_speed, cfg.servo_tolerance, cfg.control_every, cfg.servo_integral_time);
     let area = std::f64::consts::PI * 0.25 * cfg.diameter * cfg.diameter;
-    let hold = |sim: &mut _, target: f64| servo.hold(sim, lid, area, target, cfg.hold_max_time);
+    let mut hold = |sim: &mut _, target: f64| servo.hold(sim, lid, area, target, cfg.hold_max_time);
     let mut seated = hold(&mut sim, cfg.seating_stress)?;
     if cohesion_pending {
         switch_on(&mut sim, model)?;

@@ -8,9 +8,10 @@
 //! Preparation: the factory fills a square prism around the rings at a
 //! packing of 0.3 and the particles outside the circle are left out; the
 //! soil settles; the lid comes down to the highest particle top. The servo
-//! moves the lid by `v = v_max · clamp((σ − σ_target) / σ_target, −1, 1)`
-//! each control step (a plane displaced in place, so it carries no
-//! velocity into the contact damping); a hold ends once the stress has
+//! moves the lid by `v = v_max · clamp(e + ∫e dt / T_i, −1, 1)`,
+//! `e = (σ − σ_target) / σ_target`, each control step (a plane displaced in
+//! place, so it carries no velocity into the contact damping; without an
+//! integral time `T_i` the law is proportional, as in the presets); a hold ends once the stress has
 //! stayed within the tolerance of the target for [`STEADY_STEPS`] control
 //! steps.
 
@@ -91,6 +92,11 @@ pub(crate) struct Servo {
     pub tolerance: f64,
     /// Steps between servo updates.
     pub control_every: u64,
+    /// Integral time (s) of the PI law; `None`: proportional only.
+    integral_time: Option<f64>,
+    /// The integral term's state (the relative error integrated over time,
+    /// over the integral time).
+    integral: f64,
 }
 
 /// The end of a hold at a target stress.
@@ -270,11 +276,18 @@ fn set_lid<L: ContactLaw>(sim: &mut Simulation<L>, lid: usize, z: f64) {
 }
 
 impl Servo {
+    /// A servo at rest (no integral yet).
+    pub(crate) fn new(speed: f64, tolerance: f64, control_every: u64, integral_time: Option<f64>) -> Self {
+        Self { speed, tolerance, control_every, integral_time, integral: 0.0 }
+    }
+
     /// One control update after `control_every` steps: reads the lid's
-    /// normal stress over `area`, moves the lid toward `target` and returns
-    /// the stress read.
+    /// normal stress over `area`, moves the lid toward `target` (at
+    /// `speed · clamp(e + I, −1, 1)`, `e` the relative error, `I` its
+    /// integral over the integral time, zero without one) and returns the
+    /// stress read.
     pub(crate) fn update<L: ContactLaw>(
-        &self,
+        &mut self,
         sim: &mut Simulation<L>,
         lid: usize,
         area: f64,
@@ -282,8 +295,18 @@ impl Servo {
     ) -> f64 {
         let dt = sim.time_step() * self.control_every as f64;
         let sigma = sim.wall_loads()[lid].force.z.abs() / area;
-        let e = ((sigma - target) / target).clamp(-1.0, 1.0);
-        let z = lid_height(sim, lid) + self.speed * e * dt;
+        let e = (sigma - target) / target;
+        let mut u = e + self.integral;
+        if let Some(ti) = self.integral_time {
+            // Conditional integration: the integral grows only while the
+            // lid is not at its largest speed (no wind-up).
+            if u.abs() < 1.0 {
+                self.integral += e * dt / ti;
+                u = e + self.integral;
+            }
+        }
+        let u = u.clamp(-1.0, 1.0);
+        let z = lid_height(sim, lid) + self.speed * u * dt;
         set_lid(sim, lid, z);
         sigma
     }
@@ -292,7 +315,7 @@ impl Servo {
     /// tolerance of `target` for [`STEADY_STEPS`] control steps, or for at
     /// most `max_time`.
     pub(crate) fn hold<L: ContactLaw>(
-        &self,
+        &mut self,
         sim: &mut Simulation<L>,
         lid: usize,
         area: f64,
@@ -317,5 +340,59 @@ impl Servo {
         }
         let height = if steady > 0 { sum / steady as f64 } else { lid_height(sim, lid) };
         Ok(Hold { reached: false, height })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use dem_engine::{ParticleSpec, WallMotion};
+
+    use super::*;
+
+    /// One sphere between a floor rising at `v_d` and the servoed lid; the
+    /// mean relative stress error over the last fifth of 0.1 s.
+    fn ramp_error(integral_time: Option<f64>, v_d: f64) -> f64 {
+        let r = 2.5e-3;
+        let model = SoilModel {
+            soil: Material { shear_modulus: 5e7, ..SoilModel::default().soil },
+            wall: Material::steel(),
+            ..SoilModel::default()
+        };
+        let domain = Domain { min: [-0.01, -0.01, -0.01], max: [0.01, 0.01, 0.02], periodic: [false; 3] };
+        let config = SimConfig { domain, gravity: Vec3::zeros(), ..SimConfig::default() };
+        let mut sim = Simulation::new(config, model.laws, model.table().unwrap()).unwrap();
+        sim.add_particles(&[ParticleSpec::at_rest(Vec3::new(0.0, 0.0, r), r, SOIL)]).unwrap();
+        let floor = sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL)).unwrap();
+        let lid = sim.add_wall(Wall::plane("lid", Vec3::new(0.0, 0.0, 2.0 * r), -Vec3::z(), WALL)).unwrap();
+        // 1 N on 1 cm².
+        let (area, target) = (1e-4, 1e4);
+        let mut servo = Servo::new(0.05, 0.02, 10, integral_time);
+        servo.hold(&mut sim, lid, area, target, 0.02).unwrap();
+        sim.wall_mut(floor).motion = WallMotion {
+            velocity: Vec3::new(0.0, 0.0, v_d),
+            start_time: sim.time(),
+            ..WallMotion::default()
+        };
+        let mut errors = Vec::new();
+        let t_end = sim.time() + 0.1;
+        while sim.time() < t_end {
+            sim.run(servo.control_every).unwrap();
+            errors.push((servo.update(&mut sim, lid, area, target) - target) / target);
+        }
+        let tail = &errors[4 * errors.len() / 5..];
+        tail.iter().sum::<f64>() / tail.len() as f64
+    }
+
+    /// Against a sample that keeps moving (here a floor rising at a
+    /// constant speed), a proportional servo can only follow with the lid
+    /// at `v_max · e`, so it lags by the closed-form `e = v_d / v_max`; the
+    /// PI law's integral takes that lag over and the error goes to zero.
+    #[test]
+    fn the_integral_term_removes_the_lag_behind_a_moving_sample() {
+        let v_d = 0.005;
+        let p = ramp_error(None, v_d);
+        assert!((p - v_d / 0.05).abs() < 0.005, "proportional lag {p}, closed form {}", v_d / 0.05);
+        let pi = ramp_error(Some(0.005), v_d);
+        assert!(pi.abs() < 0.002, "PI error {pi}");
     }
 }

@@ -38,7 +38,7 @@ use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, normal_stresses, positive};
+use crate::checks::{bad, integral_time, normal_stresses, positive};
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
@@ -72,6 +72,13 @@ pub struct ShearConfig {
     pub servo_speed: f64,
     /// Consolidation ends within this relative error of the target stress.
     pub servo_tolerance: f64,
+    /// Integral time of the servo's PI law (s): the lid speed is
+    /// `v_max · clamp(e + ∫e dt / T_i, −1, 1)`, which removes the lag of a
+    /// purely proportional servo behind a sample that keeps contracting or
+    /// dilating (`docs/shear.md`). `None`: proportional only. Presets, and
+    /// when a file omits it: `None` (then not written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_integral_time: Option<f64>,
     /// Steps between servo updates and samples.
     pub control_every: u64,
     /// Settle detector after filling. Presets: spin counted
@@ -160,6 +167,7 @@ impl ShearConfig {
             time_step: None,
             cohesion_from: CohesionFrom::Consolidated,
             box_material: None,
+            servo_integral_time: None,
         };
         match f {
             Fidelity::Paper => base,
@@ -183,6 +191,7 @@ impl ShearConfig {
             ("servo_speed", self.servo_speed),
             ("servo_tolerance", self.servo_tolerance),
         ])?;
+        integral_time(self.servo_integral_time)?;
         if self.shear_displacement >= 0.5 * self.diameter {
             return bad("shear_displacement", "must stay below half the diameter".into());
         }
@@ -233,8 +242,8 @@ fn shear_one<X: ContactLaw + Copy>(
     let Sample { mut sim, floor, lower, upper, lid, cohesion_pending } =
         prepare(model, extra, &cell, cfg.cohesion_from, seed)?;
     let lower = lower.expect("a split box has a lower ring");
-    let servo =
-        Servo { speed: cfg.servo_speed, tolerance: cfg.servo_tolerance, control_every: cfg.control_every };
+    let mut servo =
+        Servo::new(cfg.servo_speed, cfg.servo_tolerance, cfg.control_every, cfg.servo_integral_time);
     let area0 = std::f64::consts::PI * rad * rad;
     let mut consolidated = servo.hold(&mut sim, lid, area0, target, cfg.consolidation_max_time)?.reached;
     if cohesion_pending {

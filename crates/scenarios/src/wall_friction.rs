@@ -37,7 +37,7 @@ use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, normal_stresses, positive};
+use crate::checks::{bad, integral_time, normal_stresses, positive};
 use crate::collapse::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
@@ -77,6 +77,13 @@ pub struct WallFrictionConfig {
     /// Consolidation ends within this relative error of the target stress.
     /// Presets: 0.02.
     pub servo_tolerance: f64,
+    /// Integral time of the servo's PI law (s): the lid speed is
+    /// `v_max · clamp(e + ∫e dt / T_i, −1, 1)`, which removes the lag of a
+    /// purely proportional servo behind a sample that keeps contracting or
+    /// dilating (`docs/shear.md`). `None`: proportional only. Presets, and
+    /// when a file omits it: `None` (then not written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_integral_time: Option<f64>,
     /// Steps between servo updates and samples. Presets: 10.
     pub control_every: u64,
     /// Settle detector after filling. Presets: spin counted, as the shear
@@ -125,6 +132,7 @@ impl WallFrictionConfig {
             time_step: None,
             cohesion_from: CohesionFrom::Consolidated,
             plate_material: None,
+            servo_integral_time: None,
         };
         match f {
             Fidelity::Paper => base,
@@ -160,6 +168,7 @@ impl WallFrictionConfig {
             ("servo_speed", self.servo_speed),
             ("servo_tolerance", self.servo_tolerance),
         ])?;
+        integral_time(self.servo_integral_time)?;
         if self.control_every == 0 {
             return bad("control_every", "must be > 0".into());
         }
@@ -201,8 +210,8 @@ fn slide_one<X: ContactLaw + Copy>(
     };
     let Sample { mut sim, floor, lid, cohesion_pending, .. } =
         prepare(model, extra, &cell, cfg.cohesion_from, seed)?;
-    let servo =
-        Servo { speed: cfg.servo_speed, tolerance: cfg.servo_tolerance, control_every: cfg.control_every };
+    let mut servo =
+        Servo::new(cfg.servo_speed, cfg.servo_tolerance, cfg.control_every, cfg.servo_integral_time);
     let area = std::f64::consts::PI * 0.25 * cfg.diameter * cfg.diameter;
     let mut consolidated = servo.hold(&mut sim, lid, area, target, cfg.consolidation_max_time)?.reached;
     if cohesion_pending {

@@ -105,6 +105,8 @@ fn bad_shear_setups_name_the_field() {
         c.box_material = Some(dem_contact::Material { shear_modulus: -1.0, ..dem_contact::Material::steel() })
     };
     assert_eq!(field(&steel), "box_material");
+    assert_eq!(field(&|c| c.servo_integral_time = Some(0.0)), "servo_integral_time");
+    assert_eq!(field(&|c| c.servo_integral_time = Some(f64::NAN)), "servo_integral_time");
 }
 
 /// The presets' box is the model's walls; a steel one is written and read
@@ -123,6 +125,19 @@ fn box_material_is_written_only_when_set() {
     let old: ShearConfig = serde_json::from_value(v).unwrap();
     assert_eq!(old.box_material, None);
     assert!(serde_json::to_value(&old).unwrap().get("box_material").is_none());
+}
+
+/// The presets' servo is proportional (no integral time, none written); a
+/// PI servo's integral time is written and read back.
+#[test]
+fn servo_integral_time_is_written_only_when_set() {
+    let mut c = ShearConfig::preset(Fidelity::Test);
+    assert_eq!(c.servo_integral_time, None);
+    assert!(serde_json::to_value(&c).unwrap().get("servo_integral_time").is_none());
+    c.servo_integral_time = Some(0.01);
+    let v = serde_json::to_value(&c).unwrap();
+    assert_eq!(v["servo_integral_time"], 0.01);
+    assert_eq!(serde_json::from_value::<ShearConfig>(v).unwrap(), c);
 }
 
 /// A file without `cohesion_from` reads as the fill (as it was made) and
