@@ -11,9 +11,9 @@
 //! moves the lid by `v = v_max · clamp(e + ∫e dt / T_i, −1, 1)`,
 //! `e = (σ − σ_target) / σ_target`, each control step (a plane displaced in
 //! place, so it carries no velocity into the contact damping; without an
-//! integral time `T_i` the law is proportional, as in the presets); a hold ends once the stress has
-//! stayed within the tolerance of the target for [`STEADY_STEPS`] control
-//! steps.
+//! integral time `T_i` the law is proportional, as in the presets); a hold
+//! ends once the stress has stayed within the tolerance of the target for
+//! [`STEADY_STEPS`] control steps.
 
 use std::borrow::Cow;
 

@@ -77,11 +77,10 @@ pub struct WallFrictionConfig {
     /// Consolidation ends within this relative error of the target stress.
     /// Presets: 0.02.
     pub servo_tolerance: f64,
-    /// Integral time of the servo's PI law (s): the lid speed is
-    /// `v_max · clamp(e + ∫e dt / T_i, −1, 1)`, which removes the lag of a
-    /// purely proportional servo behind a sample that keeps contracting or
-    /// dilating (`docs/shear.md`). `None`: proportional only. Presets, and
-    /// when a file omits it: `None` (then not written).
+    /// Integral time of the servo's PI law (s), as
+    /// [`ShearConfig::servo_integral_time`](crate::ShearConfig::servo_integral_time).
+    /// Presets, and when a file omits it: `None`, proportional only (then
+    /// not written).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub servo_integral_time: Option<f64>,
     /// Steps between servo updates and samples. Presets: 10.
