@@ -2,6 +2,7 @@
 //! library crates. One module per command.
 
 mod bench_bed;
+mod bench_ceiling;
 mod calibrate;
 mod collapse;
 mod compression;
@@ -34,6 +35,9 @@ enum Command {
     RunJob(calibrate::RunJob),
     /// The bed benchmark of shared/bench/bed.md; prints one JSON object.
     BenchBed(bench_bed::BenchBed),
+    /// What two threads reach here on perfectly parallel work (the
+    /// machine's ceiling beside bench-bed's figure); prints one JSON object.
+    BenchCeiling(bench_ceiling::BenchCeiling),
     /// Recompute every figure of the seed paper that its own tables determine.
     PaperCheck(paper_check::PaperCheck),
     /// Run the lateral-wall collapse once; prints its scalar observables.
@@ -65,6 +69,7 @@ fn main() -> anyhow::Result<()> {
         Command::RunJob(args) => calibrate::run_one(args),
         Command::VerifyFurrow(args) => verify_furrow::run(args),
         Command::BenchBed(args) => bench_bed::run(args),
+        Command::BenchCeiling(args) => bench_ceiling::run(args),
         Command::PaperCheck(args) => paper_check::run(args),
         Command::Collapse(args) => collapse::run(args),
         Command::Shear(args) => shear::run(args),

@@ -27,6 +27,7 @@
 //! attract across a gap are found too.
 
 pub mod bench_bed;
+pub mod bench_ceiling;
 mod checkpoint;
 mod config;
 mod domain;

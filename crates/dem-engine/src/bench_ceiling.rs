@@ -1,0 +1,123 @@
+//! The machine's own ceiling for two-thread scaling, beside the bed
+//! benchmark (`cargo xtask bench-ceiling`).
+//!
+//! The bed's two-thread figure (`bench_bed`) mixes the engine's parallel
+//! efficiency with what the machine gives two threads at all: two virtual
+//! CPUs may share a physical core, a memory bus, a power budget. This
+//! measures the second alone: each region of work is split into two equal,
+//! independent halves (no shared data, no reduction), a dependent chain of
+//! multiply-adds per half (latency-bound, as the pair loop's branchy,
+//! gather-heavy work is more than throughput-bound), run one after the
+//! other on one thread and as a `rayon::join` on two; the ratio is the
+//! speedup a perfectly parallel code of that region size could reach here.
+//! Short regions also pay the fork-join; the longest show the machine.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+/// The ceiling measurement's settings. Default: regions of 1, 4, 16, 64
+/// and 256 sweeps over 4 096 values per half (about 14 µs to 3.6 ms of
+/// work a region on this machine's one thread), 16 000 regions of one
+/// sweep and proportionally fewer of longer ones (at least 20).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CeilingArgs {
+    /// Sweeps over the half's values per region, one entry per region size.
+    /// Default: `[1, 4, 16, 64, 256]`.
+    pub sweeps: Vec<usize>,
+    /// Values per half. Default: 4 096.
+    pub half_len: usize,
+    /// Regions measured at one sweep; at `s` sweeps `regions / s`, at
+    /// least 20. Default: 16 000.
+    pub regions: usize,
+}
+
+impl Default for CeilingArgs {
+    fn default() -> Self {
+        Self { sweeps: vec![1, 4, 16, 64, 256], half_len: 4096, regions: 16_000 }
+    }
+}
+
+/// One region size's result.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CeilingPoint {
+    /// Sweeps per region.
+    pub sweeps: usize,
+    /// Both halves one after the other on one thread (µs a region).
+    pub serial_us: f64,
+    /// The halves as a `rayon::join` on the two-thread pool (µs a region).
+    pub parallel_us: f64,
+    /// `serial_us / parallel_us`.
+    pub speedup: f64,
+}
+
+/// The report `cargo xtask bench-ceiling` prints.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CeilingReport {
+    /// Threads of the parallel pool (always 2).
+    pub threads: usize,
+    /// One entry per region size.
+    pub points: Vec<CeilingPoint>,
+}
+
+/// A dependent chain of multiply-adds over `x`, `sweeps` times.
+fn chain(x: &[f64], sweeps: usize) -> f64 {
+    let mut acc = x[0];
+    for _ in 0..sweeps {
+        for v in x {
+            acc = acc * 0.999_999 + v * 1e-9;
+        }
+    }
+    std::hint::black_box(acc)
+}
+
+/// Runs the measurement on a fresh two-thread pool.
+pub fn run_ceiling(args: &CeilingArgs) -> Result<CeilingReport, rayon::ThreadPoolBuildError> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build()?;
+    let a: Vec<f64> = (0..args.half_len).map(|i| i as f64 * 1e-3).collect();
+    let b = a.clone();
+    let points = pool.install(|| {
+        args.sweeps
+            .iter()
+            .map(|&s| {
+                let regions = (args.regions / s.max(1)).max(20);
+                let t = Instant::now();
+                for _ in 0..regions {
+                    chain(&a, s);
+                    chain(&b, s);
+                }
+                let serial = t.elapsed().as_secs_f64();
+                let t = Instant::now();
+                for _ in 0..regions {
+                    rayon::join(|| chain(&a, s), || chain(&b, s));
+                }
+                let parallel = t.elapsed().as_secs_f64();
+                let per = 1e6 / regions as f64;
+                CeilingPoint {
+                    sweeps: s,
+                    serial_us: serial * per,
+                    parallel_us: parallel * per,
+                    speedup: serial / parallel,
+                }
+            })
+            .collect()
+    });
+    Ok(CeilingReport { threads: 2, points })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The report has one point per region size, with positive times and
+    /// a speedup that is their ratio (not a figure: the machine's).
+    #[test]
+    fn one_point_per_region_size() {
+        let r = run_ceiling(&CeilingArgs { sweeps: vec![1, 2], half_len: 64, regions: 20 }).unwrap();
+        assert_eq!(r.points.iter().map(|p| p.sweeps).collect::<Vec<_>>(), vec![1, 2]);
+        for p in &r.points {
+            assert!(p.serial_us > 0.0 && p.parallel_us > 0.0);
+            assert!((p.speedup - p.serial_us / p.parallel_us).abs() < 1e-12 * p.speedup);
+        }
+    }
+}
