@@ -6,8 +6,9 @@
 //! CPUs may share a physical core, a memory bus, a power budget. This
 //! measures the second alone: each region of work is split into two equal,
 //! independent halves (no shared data, no reduction), a dependent chain of
-//! multiply-adds per half (latency-bound, as the pair loop's branchy,
-//! gather-heavy work is more than throughput-bound), run one after the
+//! multiply-adds per half (latency-bound; the pair loop's branchy,
+//! gather-heavy work is likely closer to that than to a throughput-bound
+//! stream, not measured), run one after the
 //! other on one thread and as a `rayon::join` on two; the ratio is the
 //! speedup a perfectly parallel code of that region size could reach here.
 //! Short regions also pay the fork-join; the longest show the machine.
