@@ -12,7 +12,15 @@
 //! other on one thread and as a `rayon::join` on two; the ratio is the
 //! speedup a perfectly parallel code of that region size could reach here.
 //! Short regions also pay the fork-join; the longest show the machine.
+//!
+//! A bed step is three such regions back to back (the first pass, the
+//! pair graph, the wall pass), so each point also times a "step" of three
+//! regions two ways: three joins, and one region for the step, each
+//! thread running its half of the three phases with a spinning barrier
+//! between them (`rayon::broadcast`, so both threads take part). The gap
+//! between the two is what fusing a step's regions could gain.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -20,7 +28,8 @@ use serde::{Deserialize, Serialize};
 /// The ceiling measurement's settings. Default: regions of 1, 4, 16, 64
 /// and 256 sweeps over 4 096 values per half (about 14 µs to 3.6 ms of
 /// work a region on this machine's one thread), 16 000 regions of one
-/// sweep and proportionally fewer of longer ones (at least 20).
+/// sweep and proportionally fewer of longer ones (at least 21), the least
+/// of 5 tries of each timing.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CeilingArgs {
     /// Sweeps over the half's values per region, one entry per region size.
@@ -29,13 +38,15 @@ pub struct CeilingArgs {
     /// Values per half. Default: 4 096.
     pub half_len: usize,
     /// Regions measured at one sweep; at `s` sweeps `regions / s`, at
-    /// least 20. Default: 16 000.
+    /// least 21 (a multiple of three). Default: 16 000.
     pub regions: usize,
+    /// Tries of each timing; the least counts. Default: 5.
+    pub rounds: usize,
 }
 
 impl Default for CeilingArgs {
     fn default() -> Self {
-        Self { sweeps: vec![1, 4, 16, 64, 256], half_len: 4096, regions: 16_000 }
+        Self { sweeps: vec![1, 4, 16, 64, 256], half_len: 4096, regions: 16_000, rounds: 5 }
     }
 }
 
@@ -50,6 +61,31 @@ pub struct CeilingPoint {
     pub parallel_us: f64,
     /// `serial_us / parallel_us`.
     pub speedup: f64,
+    /// Three such regions as one, each thread running its half of the
+    /// three phases with a spinning barrier between them: one thread's
+    /// time over two threads' (`speedup` is the same work as three joins).
+    pub step_one_region_speedup: f64,
+}
+
+/// A barrier for the two threads of the pool that spins instead of
+/// sleeping (the phases it separates last microseconds to milliseconds).
+struct SpinBarrier {
+    arrived: AtomicUsize,
+    generation: AtomicUsize,
+}
+
+impl SpinBarrier {
+    fn wait(&self) {
+        let g = self.generation.load(Ordering::Acquire);
+        if self.arrived.fetch_add(1, Ordering::AcqRel) == 1 {
+            self.arrived.store(0, Ordering::Release);
+            self.generation.fetch_add(1, Ordering::AcqRel);
+        } else {
+            while self.generation.load(Ordering::Acquire) == g {
+                std::hint::spin_loop();
+            }
+        }
+    }
 }
 
 /// The report `cargo xtask bench-ceiling` prints.
@@ -72,6 +108,18 @@ fn chain(x: &[f64], sweeps: usize) -> f64 {
     std::hint::black_box(acc)
 }
 
+/// Seconds `f` takes, the least of `rounds` tries (the host's noise only
+/// ever adds time).
+fn least<F: FnMut()>(rounds: usize, mut f: F) -> f64 {
+    (0..rounds.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Runs the measurement on a fresh two-thread pool.
 pub fn run_ceiling(args: &CeilingArgs) -> Result<CeilingReport, rayon::ThreadPoolBuildError> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build()?;
@@ -81,24 +129,39 @@ pub fn run_ceiling(args: &CeilingArgs) -> Result<CeilingReport, rayon::ThreadPoo
         args.sweeps
             .iter()
             .map(|&s| {
-                let regions = (args.regions / s.max(1)).max(20);
-                let t = Instant::now();
-                for _ in 0..regions {
-                    chain(&a, s);
-                    chain(&b, s);
-                }
-                let serial = t.elapsed().as_secs_f64();
-                let t = Instant::now();
-                for _ in 0..regions {
-                    rayon::join(|| chain(&a, s), || chain(&b, s));
-                }
-                let parallel = t.elapsed().as_secs_f64();
-                let per = 1e6 / regions as f64;
+                // A multiple of three regions, so that the steps below do
+                // the same work.
+                let steps = (args.regions / s.max(1) / 3).max(7);
+                let regions = 3 * steps;
+                let serial = least(args.rounds, || {
+                    for _ in 0..regions {
+                        chain(&a, s);
+                        chain(&b, s);
+                    }
+                });
+                let joins = least(args.rounds, || {
+                    for _ in 0..regions {
+                        rayon::join(|| chain(&a, s), || chain(&b, s));
+                    }
+                });
+                let barrier = SpinBarrier { arrived: AtomicUsize::new(0), generation: AtomicUsize::new(0) };
+                let one = least(args.rounds, || {
+                    for _ in 0..steps {
+                        rayon::broadcast(|ctx| {
+                            let half = if ctx.index() == 0 { &a } else { &b };
+                            for _ in 0..3 {
+                                chain(half, s);
+                                barrier.wait();
+                            }
+                        });
+                    }
+                });
                 CeilingPoint {
                     sweeps: s,
-                    serial_us: serial * per,
-                    parallel_us: parallel * per,
-                    speedup: serial / parallel,
+                    serial_us: serial * 1e6 / regions as f64,
+                    parallel_us: joins * 1e6 / regions as f64,
+                    speedup: serial / joins,
+                    step_one_region_speedup: serial / one,
                 }
             })
             .collect()
@@ -111,14 +174,17 @@ mod tests {
     use super::*;
 
     /// The report has one point per region size, with positive times and
-    /// a speedup that is their ratio (not a figure: the machine's).
+    /// a speedup that is their ratio (not a figure: the machine's), and the
+    /// barrier-separated step finishes (both threads take part).
     #[test]
     fn one_point_per_region_size() {
-        let r = run_ceiling(&CeilingArgs { sweeps: vec![1, 2], half_len: 64, regions: 20 }).unwrap();
+        let r =
+            run_ceiling(&CeilingArgs { sweeps: vec![1, 2], half_len: 64, regions: 21, rounds: 2 }).unwrap();
         assert_eq!(r.points.iter().map(|p| p.sweeps).collect::<Vec<_>>(), vec![1, 2]);
         for p in &r.points {
             assert!(p.serial_us > 0.0 && p.parallel_us > 0.0);
             assert!((p.speedup - p.serial_us / p.parallel_us).abs() < 1e-12 * p.speedup);
+            assert!(p.step_one_region_speedup > 0.0);
         }
     }
 }
