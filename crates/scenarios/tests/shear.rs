@@ -160,3 +160,23 @@ fn cohesion_from_reads_as_the_fill_when_omitted_and_is_written_only_when_set() {
     let e = serde_json::from_value::<ShearConfig>(v).unwrap_err().to_string();
     assert!(e.contains("later") && e.contains("consolidated"), "{e}");
 }
+
+/// The steel-box set-up and the soils shipped in `data/shear/` parse and
+/// validate: the `test` preset with a steel box and the PI servo, and the
+/// stiff soil of these tests (dry and γ = 10 J/m²).
+#[test]
+fn shipped_shear_files_are_valid() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/shear");
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    let c: ShearConfig = serde_json::from_str(&read("steel_box_pi_test.json")).unwrap();
+    c.validate().unwrap();
+    assert_eq!(c.box_material, Some(dem_contact::Material::steel()));
+    assert_eq!(c.servo_integral_time, Some(0.01));
+    let rest = ShearConfig { box_material: None, servo_integral_time: None, ..c };
+    assert_eq!(rest, ShearConfig::preset(Fidelity::Test), "otherwise the test preset");
+    for (name, gamma) in [("stiff_soil_dry.json", 0.0), ("stiff_soil_cohesive.json", 10.0)] {
+        let m: SoilModel = serde_json::from_str(&read(name)).unwrap();
+        m.table().unwrap();
+        assert_eq!(m, stiff(gamma), "{name}");
+    }
+}
