@@ -8,9 +8,9 @@
 //! independent halves (no shared data, no reduction), a dependent chain of
 //! multiply-adds per half (latency-bound; the pair loop's branchy,
 //! gather-heavy work is likely closer to that than to a throughput-bound
-//! stream, not measured), run one after the
-//! other on one thread and as a `rayon::join` on two; the ratio is the
-//! speedup a perfectly parallel code of that region size could reach here.
+//! stream, not measured), run one after the other on one thread and as a
+//! `rayon::join` on two; the ratio is the speedup a perfectly parallel
+//! code of that region size could reach here.
 //! Short regions also pay the fork-join; the longest show the machine.
 //!
 //! A bed step is three such regions back to back (the first pass, the
@@ -173,18 +173,19 @@ pub fn run_ceiling(args: &CeilingArgs) -> Result<CeilingReport, rayon::ThreadPoo
 mod tests {
     use super::*;
 
-    /// The report has one point per region size, with positive times and
-    /// a speedup that is their ratio (not a figure: the machine's), and the
-    /// barrier-separated step finishes (both threads take part).
+    /// The report has one point per region size with finite, positive
+    /// times and speedups (no figure is checked: they are the machine's),
+    /// and the barrier-separated steps finish: a barrier that one thread
+    /// never reached would hang here.
     #[test]
-    fn one_point_per_region_size() {
+    fn one_point_per_region_size_and_the_fused_steps_finish() {
         let r =
             run_ceiling(&CeilingArgs { sweeps: vec![1, 2], half_len: 64, regions: 21, rounds: 2 }).unwrap();
         assert_eq!(r.points.iter().map(|p| p.sweeps).collect::<Vec<_>>(), vec![1, 2]);
         for p in &r.points {
-            assert!(p.serial_us > 0.0 && p.parallel_us > 0.0);
-            assert!((p.speedup - p.serial_us / p.parallel_us).abs() < 1e-12 * p.speedup);
-            assert!(p.step_one_region_speedup > 0.0);
+            for x in [p.serial_us, p.parallel_us, p.speedup, p.step_one_region_speedup] {
+                assert!(x.is_finite() && x > 0.0, "{p:?}");
+            }
         }
     }
 }

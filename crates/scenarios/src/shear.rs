@@ -108,9 +108,11 @@ pub struct ShearConfig {
     /// stay the model's); `None`: the model's wall material (the paper's
     /// PMMA at G = 2 MPa). Presets, and when a file omits it: `None` (then
     /// not written). A steel box (`Material::steel`, the ZJ apparatus's)
-    /// is not yet the preset: with it the `test` sample's servo error is
-    /// 5.3 %, past the 5 % its check allows, and a cohesive sample's gain
-    /// falls below Rumpf's estimate (`docs/shear.md`).
+    /// is not yet the preset: with the proportional servo the `test`
+    /// sample's servo error is 5.3 %, past the 5 % its check allows; with
+    /// the PI servo (`servo_integral_time`) it holds 1.7-2.1 %, but a
+    /// cohesive sample does not peak higher at every stress within the
+    /// seed scatter (`docs/shear.md`; `data/shear/steel_box_pi_test.json`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub box_material: Option<Material>,
 }
