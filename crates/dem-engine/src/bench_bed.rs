@@ -104,6 +104,14 @@ pub struct BedReport {
     pub seconds: f64,
     /// Particles × steps / seconds.
     pub particle_steps_per_s: f64,
+    /// The timed steps were run as this many equal segments (the last one
+    /// shorter when they do not divide), each timed: [`SEGMENTS`].
+    pub segments: u64,
+    /// The fastest segment's particles × steps / seconds: the rate with
+    /// the least of the host's noise in it (the host only ever adds time),
+    /// the figure to compare one thread with two on a busy host. Not the
+    /// definition's figure, which is `particle_steps_per_s`.
+    pub quiet_particle_steps_per_s: f64,
     /// Mean particle-particle contacts per particle at the end.
     pub contacts_per_particle: f64,
     /// Kinetic energy at the end (J).
@@ -121,16 +129,33 @@ pub struct BedReport {
     pub neighbor_pairs: usize,
 }
 
-/// Runs `settle` untimed steps then `steps` timed ones.
+/// Segments the timed steps are run and timed in (so many, to have some
+/// free of the host's bursts of load; each is 250 steps of the definition's
+/// 5 000, 0.2-0.6 s of the 8 000 bed): 20.
+pub const SEGMENTS: u64 = 20;
+
+/// Runs `settle` untimed steps then `steps` timed ones, in [`SEGMENTS`]
+/// segments (the same bits as one run: a run equals its steps one by one).
 pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<BedReport, EngineError> {
     let baseline_rss_bytes = proc_status_bytes("VmRSS:");
     let mut sim = build_bed(n, model)?;
     sim.run(settle)?;
     let r0 = sim.rebuild_count();
-    let t0 = Instant::now();
-    sim.run(steps)?;
-    let seconds = t0.elapsed().as_secs_f64();
     let np = sim.particles().len();
+    let segments = SEGMENTS.min(steps);
+    let length = steps.div_ceil(segments.max(1));
+    let mut seconds = 0.0;
+    let mut quiet: f64 = 0.0;
+    let mut left = steps;
+    while left > 0 {
+        let k = length.min(left);
+        let t0 = Instant::now();
+        sim.run(k)?;
+        let t = t0.elapsed().as_secs_f64();
+        seconds += t;
+        quiet = quiet.max(np as f64 * k as f64 / t);
+        left -= k;
+    }
     Ok(BedReport {
         particles: np,
         steps,
@@ -138,6 +163,8 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         model,
         seconds,
         particle_steps_per_s: np as f64 * steps as f64 / seconds,
+        segments: steps.div_ceil(length.max(1)),
+        quiet_particle_steps_per_s: quiet,
         contacts_per_particle: coordination_number(&sim),
         kinetic_energy: sim.particles().kinetic_energy(),
         peak_rss_bytes: proc_status_bytes("VmHWM:"),

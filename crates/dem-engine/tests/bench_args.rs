@@ -42,3 +42,19 @@ fn the_report_carries_the_process_memory_where_linux_gives_it() {
         assert!(base > 0 && peak >= base, "baseline {base}, peak {peak}");
     }
 }
+
+/// The timed steps run in segments, each timed: the bits are those of one
+/// run of all the steps, and the fastest segment's rate is at least the
+/// whole run's (a rate over all segments is a weighted mean of theirs).
+#[test]
+fn the_timed_steps_run_in_segments_that_change_no_bit() {
+    use dem_engine::bench_bed::{build_bed, run_bed, state_hash, SEGMENTS};
+    let (settle, steps) = (30, 45);
+    let r = run_bed(3, BedModel::Jkr, settle, steps).unwrap();
+    // 45 steps in segments of ⌈45 / 20⌉ = 3.
+    assert_eq!((SEGMENTS, r.segments), (20, 15));
+    assert!(r.quiet_particle_steps_per_s >= r.particle_steps_per_s, "{r:?}");
+    let mut one = build_bed(3, BedModel::Jkr).unwrap();
+    one.run(settle + steps).unwrap();
+    assert_eq!(r.state_hash, format!("{:016x}", state_hash(&one)));
+}
