@@ -23,6 +23,7 @@ use dem_contact::{evaluate, ContactGeometry, ContactHistory, ContactKinematics, 
 use rayon::prelude::*;
 
 use crate::domain::Domain;
+use crate::integrate::{finite, half_kick, start_chunk, ChunkState, PassSummary, StartStep};
 use crate::materials::PairMatrix;
 use crate::neighbor::{BlockRows, HistorySlot, NeighborList};
 use crate::wall_contacts::{MeshCandidates, PlaneCandidates, WallContacts, WallEntry, WALL_CHUNK};
@@ -217,27 +218,42 @@ pub(crate) struct WallNow<'a> {
     pub reference: Vec3,
 }
 
-/// The velocities and angular velocities that the wall pass reads, and
-/// that it kicks by half a step once a chunk's forces are complete (the
-/// velocity Verlet's second half kick, fused into the wall loop: one
-/// parallel loop a step fewer). The kick is `v += f·(½dt/m)`, `ω += τ·(½dt/I)`
-/// with `I = 0.4·m·r²`, evaluated exactly as a separate loop would, so the
-/// fusion changes no bit.
+/// The particle state that the wall pass reads and, once a chunk's forces
+/// are complete, advances: the velocity Verlet's second half kick
+/// (`v += f·(½dt/m)`, `ω += τ·(½dt/I)`, fused into the wall loop: one
+/// parallel loop a step fewer) and, with `next`, the first pass of the
+/// next step ([`start_chunk`]). Each is evaluated exactly as a separate
+/// loop would, so the fusion changes no bit.
 pub(crate) struct Motion<'a> {
+    pub pos: &'a mut [Vec3],
     pub vel: &'a mut [Vec3],
     pub omega: &'a mut [Vec3],
     /// Kick by half of `dt` after the forces (false: forces only).
     pub kick: bool,
+    /// After the kick, start the next step on the chunk (only with `kick`).
+    pub next: Option<&'a StartStep<'a>>,
+}
+
+/// What the wall pass gives back.
+pub(crate) struct WallPass {
+    /// The load on each wall.
+    pub loads: Vec<WallLoad>,
+    /// Some kicked velocity is not finite (a chunk where one is does not
+    /// start the next step).
+    pub bad: bool,
+    /// With [`Motion::next`] and no bad kick, the next step's first pass
+    /// summary.
+    pub next: Option<PassSummary>,
 }
 
 /// Evaluates the particle-wall contacts, adding forces to particles, and
 /// with `motion.kick` applies the second half kick to each chunk once its
 /// forces are complete (pair forces must be in `force` and `torque`
-/// already). Returns the load on each wall and whether some kicked
-/// velocity is not finite.
+/// already), then with `motion.next` the next step's first pass.
 ///
-/// `s.vel` and `s.omega` are not read (they may be empty): a chunk reads
-/// its own particles' velocities from `motion`, the slices it then kicks.
+/// `s.pos`, `s.vel` and `s.omega` are not read (they may be empty): a
+/// chunk reads its own particles' state from `motion`, the slices it then
+/// advances.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wall_forces<L: ContactLaw>(
     law: &L,
@@ -249,64 +265,64 @@ pub(crate) fn wall_forces<L: ContactLaw>(
     force: &mut [Vec3],
     torque: &mut [Vec3],
     motion: Motion<'_>,
-) -> (Vec<WallLoad>, bool) {
+) -> WallPass {
     let n = force.len();
     hist.fit(n);
+    let next = motion.next.filter(|_| motion.kick);
     if n == 0 {
-        return (vec![WallLoad::default(); walls.len()], false);
+        return WallPass {
+            loads: vec![WallLoad::default(); walls.len()],
+            bad: false,
+            next: next.map(|_| PassSummary::default()),
+        };
     }
     let planes = PlaneLists { lists: planes, valid: planes.valid_for(walls.len(), |w| walls[w].wall, n) };
     let half_dt = 0.5 * s.dt;
-    let partial: Vec<(Vec<WallLoad>, bool)> = hist
+    let partial: Vec<(Vec<WallLoad>, bool, PassSummary)> = hist
         .chunks
         .par_iter_mut()
         .zip(force.par_chunks_mut(WALL_CHUNK))
         .zip(torque.par_chunks_mut(WALL_CHUNK))
         .zip(motion.vel.par_chunks_mut(WALL_CHUNK))
         .zip(motion.omega.par_chunks_mut(WALL_CHUNK))
+        .zip(motion.pos.par_chunks_mut(WALL_CHUNK))
         .enumerate()
-        .map(|(c, ((((old, f), t), v), w))| {
+        .map(|(c, (((((old, f), t), v), w), x))| {
             let base = c * WALL_CHUNK;
             let mut loads = vec![WallLoad::default(); walls.len()];
             if !walls.is_empty() {
-                let new = wall_chunk(law, s, walls, cand, &planes, base, old, (v, w), f, t, &mut loads);
+                let new = wall_chunk(law, s, walls, cand, &planes, base, old, (x, v, w), f, t, &mut loads);
                 *old = new;
             }
             let mut bad = false;
+            let mut summary = PassSummary::default();
             if motion.kick {
                 let (m, r) = (&s.mass[base..base + v.len()], &s.radius[base..base + v.len()]);
                 for k in 0..v.len() {
                     half_kick(&mut v[k], &mut w[k], &f[k], &t[k], m[k], r[k], half_dt);
                     bad |= !(finite(&v[k]) && finite(&w[k]));
                 }
+                if let (Some(start), false) = (next, bad) {
+                    let state =
+                        ChunkState { vel: v, omega: w, pos: x, force: f, torque: t, mass: m, radius: r };
+                    summary = start_chunk(start, base, state);
+                }
             }
-            (loads, bad)
+            (loads, bad, summary)
         })
         .collect();
     let mut total = vec![WallLoad::default(); walls.len()];
     let mut any_bad = false;
-    for (p, bad) in partial {
+    let mut summary = PassSummary::default();
+    for (p, bad, s) in partial {
         any_bad |= bad;
+        summary = PassSummary::merge(summary, s);
         for (t, l) in total.iter_mut().zip(p) {
             t.force += l.force;
             t.torque += l.torque;
         }
     }
-    (total, any_bad)
-}
-
-/// Half a velocity Verlet kick of a sphere: `v += f·(½dt/m)`,
-/// `ω += τ·(½dt/I)` with `I = 0.4·m·r²` (both kicks of a step use it).
-#[inline(always)]
-pub(crate) fn half_kick(v: &mut Vec3, w: &mut Vec3, f: &Vec3, t: &Vec3, m: f64, r: f64, half_dt: f64) {
-    *v += f * (half_dt / m);
-    *w += t * (half_dt / (0.4 * m * r * r));
-}
-
-/// Whether every component is finite.
-#[inline]
-pub(crate) fn finite(v: &Vec3) -> bool {
-    v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
+    WallPass { loads: total, bad: any_bad, next: next.filter(|_| !any_bad).map(|_| summary) }
 }
 
 /// The plane candidate lists and whether they hold this step.
@@ -324,7 +340,7 @@ fn wall_chunk<L: ContactLaw>(
     planes: &PlaneLists<'_>,
     base: usize,
     old: &[WallEntry],
-    (vel, omega): (&[Vec3], &[Vec3]),
+    (pos, vel, omega): (&[Vec3], &[Vec3], &[Vec3]),
     f: &mut [Vec3],
     t: &mut [Vec3],
     loads: &mut [WallLoad],
@@ -360,7 +376,7 @@ fn wall_chunk<L: ContactLaw>(
             continue;
         }
         let mut matched: u64 = 0;
-        let x = s.pos[i];
+        let x = pos[li];
         let r = s.radius[i];
         let mi = s.material[i];
         let mut contact = |w: usize,

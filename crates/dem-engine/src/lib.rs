@@ -36,6 +36,7 @@ mod forces;
 mod grid;
 mod history_serde;
 pub mod insertion;
+mod integrate;
 mod materials;
 mod neighbor;
 pub mod observe;

@@ -354,6 +354,16 @@ impl NeighborList {
         self.blocks.iter().map(|b| b.offset.len()).sum::<usize>() + self.far.len()
     }
 
+    /// The build's reference positions when they are those of `n`
+    /// particles, otherwise none (no build yet for these particles).
+    pub(crate) fn reference_for(&self, n: usize) -> &[[f32; 3]] {
+        if self.reference.len() == n {
+            &self.reference
+        } else {
+            &[]
+        }
+    }
+
     /// Every listed pair (i < j), near ones by block and row, then far ones.
     pub fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         self.histories().map(|(i, j, _)| (i, j))

@@ -5,8 +5,9 @@ use rayon::prelude::*;
 
 use crate::config::SimConfig;
 use crate::error::EngineError;
-use crate::forces::{finite, half_kick, pair_forces, wall_forces, Motion, Shared, WallNow};
+use crate::forces::{pair_forces, wall_forces, Motion, Shared, WallNow};
 use crate::grid::Grid;
+use crate::integrate::{start_chunk, ChunkState, PassSummary, StartStep};
 use crate::materials::{MaterialTable, PairMatrix};
 use crate::neighbor::{BuildInput, NeighborList};
 use crate::particles::{ParticleSpec, Particles};
@@ -21,28 +22,6 @@ const PASS_CHUNK: usize = 2048;
 /// gap and the Verlet skin (at least 1 nm).
 fn cell_size_for(r_max: f64, max_gap: f64, skin: f64) -> f64 {
     (2.0 * r_max + max_gap + skin).max(1e-9)
-}
-
-/// What the fused drift pass found.
-#[derive(Default, Clone, Copy)]
-struct PassSummary {
-    /// Lowest index of a non-finite particle.
-    bad: Option<usize>,
-    /// Particles that left the domain or entered a removal region.
-    leaving: usize,
-    /// Largest squared displacement since the last build.
-    max_disp2: f64,
-}
-
-impl PassSummary {
-    fn merge(a: Self, b: Self) -> Self {
-        let bad = match (a.bad, b.bad) {
-            (Some(x), Some(y)) => Some(x.min(y)),
-            (x, None) => x,
-            (None, y) => y,
-        };
-        Self { bad, leaving: a.leaving + b.leaving, max_disp2: a.max_disp2.max(b.max_disp2) }
-    }
 }
 
 /// A DEM simulation with contact law `L`.
@@ -88,6 +67,10 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     /// fixed at `prepare` so that a restart reproduces them.
     pub(crate) gap_radius: f64,
     pub(crate) cell_size: f64,
+    /// Inside [`Simulation::run`], the next step already begun by the last
+    /// wall pass (its first half kick and drift done): what its first pass
+    /// found. `None` whenever a caller can see the state.
+    pub(crate) begun: Option<PassSummary>,
 }
 
 impl<L: ContactLaw> Simulation<L> {
@@ -122,6 +105,7 @@ impl<L: ContactLaw> Simulation<L> {
             skin: 0.0,
             gap_radius: 0.0,
             cell_size: 0.0,
+            begun: None,
         })
     }
 
@@ -329,7 +313,7 @@ impl<L: ContactLaw> Simulation<L> {
         self.checked_ids = self.next_id;
         self.prepared = true;
         self.reset_forces();
-        self.forces_then_kick(false);
+        self.forces_then_kick(false, false);
         Ok(())
     }
 
@@ -417,14 +401,15 @@ impl<L: ContactLaw> Simulation<L> {
     }
 
     /// Adds the pair and wall forces to forces already reset; with `kick`,
-    /// the wall pass then applies the second half kick chunk by chunk.
-    /// Returns whether a kicked velocity is not finite.
-    fn forces_then_kick(&mut self, kick: bool) -> bool {
+    /// the wall pass then applies the second half kick chunk by chunk, and
+    /// with `chain` also begins the next step (its first pass, stored in
+    /// `begun`). Returns whether a kicked velocity is not finite.
+    fn forces_then_kick(&mut self, kick: bool, chain: bool) -> bool {
         let p = &mut self.particles;
-        // The wall pass reads the velocities it kicks from `Motion`, so its
-        // inputs carry none; the pair loop's borrow them for itself only.
+        // The wall pass reads the state it advances from `Motion`, so its
+        // inputs carry none; the pair loop's borrow it for itself only.
         let shared = Shared {
-            pos: &p.position,
+            pos: &[],
             vel: &[],
             omega: &[],
             radius: &p.radius,
@@ -434,7 +419,7 @@ impl<L: ContactLaw> Simulation<L> {
             domain: &self.config.domain,
             dt: self.dt,
         };
-        let pairs = Shared { vel: &p.velocity, omega: &p.omega, ..shared };
+        let pairs = Shared { pos: &p.position, vel: &p.velocity, omega: &p.omega, ..shared };
         pair_forces(
             &self.law,
             &pairs,
@@ -455,8 +440,21 @@ impl<L: ContactLaw> Simulation<L> {
                 reference: w.reference_point(t),
             })
             .collect();
-        let motion = Motion { vel: &mut p.velocity, omega: &mut p.omega, kick };
-        let (loads, bad) = wall_forces(
+        let start = StartStep {
+            dt: self.dt,
+            gravity: self.config.gravity,
+            domain: &self.config.domain,
+            regions: &self.config.removal_regions,
+            reference: self.neighbors.reference_for(p.len()),
+        };
+        let motion = Motion {
+            pos: &mut p.position,
+            vel: &mut p.velocity,
+            omega: &mut p.omega,
+            kick,
+            next: chain.then_some(&start),
+        };
+        let pass = wall_forces(
             &self.law,
             &shared,
             &walls,
@@ -467,57 +465,32 @@ impl<L: ContactLaw> Simulation<L> {
             &mut p.torque,
             motion,
         );
-        self.wall_loads = loads;
-        bad
+        self.wall_loads = pass.loads;
+        self.begun = pass.next;
+        pass.bad
     }
 
     /// Advances one time step (velocity Verlet).
     pub fn step(&mut self) -> Result<(), EngineError> {
+        self.advance(false)
+    }
+
+    /// One step; with `chain`, its wall pass also begins the next one (for
+    /// a step that another follows before any caller sees the state).
+    fn advance(&mut self, chain: bool) -> Result<(), EngineError> {
         if !self.prepared {
             self.prepare()?;
         }
         let dt = self.dt;
-        let p = &mut self.particles;
-        let domain = self.config.domain;
         // First half kick and drift, fused with the per-step bookkeeping
         // (finiteness, leaving the domain, displacement since the last
         // build) and with the reset of forces to gravity for this step's
-        // contact loops: one pass over the particles instead of six.
-        let g = self.config.gravity;
-        let regions = &self.config.removal_regions;
-        let reference = &self.neighbors.reference;
-        let have_reference = reference.len() == p.len();
-        let summary = p
-            .velocity
-            .par_chunks_mut(PASS_CHUNK)
-            .zip(p.omega.par_chunks_mut(PASS_CHUNK))
-            .zip(p.position.par_chunks_mut(PASS_CHUNK))
-            .zip(p.force.par_chunks_mut(PASS_CHUNK).zip(p.torque.par_chunks_mut(PASS_CHUNK)))
-            .zip(p.mass.par_chunks(PASS_CHUNK).zip(p.radius.par_chunks(PASS_CHUNK)))
-            .enumerate()
-            .map(|(c, ((((v, w), x), (f, t)), (m, r)))| {
-                let mut out = PassSummary::default();
-                for k in 0..v.len() {
-                    half_kick(&mut v[k], &mut w[k], &f[k], &t[k], m[k], r[k], 0.5 * dt);
-                    f[k] = g * m[k];
-                    t[k] = Vec3::zeros();
-                    x[k] += v[k] * dt;
-                    domain.wrap(&mut x[k]);
-                    let i = c * PASS_CHUNK + k;
-                    if out.bad.is_none() && !(finite(&x[k]) && finite(&v[k]) && finite(&w[k])) {
-                        out.bad = Some(i);
-                    }
-                    if !domain.contains(&x[k]) || regions.iter().any(|g| g.contains(&x[k])) {
-                        out.leaving += 1;
-                    }
-                    if have_reference {
-                        let r = crate::neighbor::to_f64(&reference[i]);
-                        out.max_disp2 = out.max_disp2.max(domain.delta(&x[k], &r).norm_squared());
-                    }
-                }
-                out
-            })
-            .reduce(PassSummary::default, PassSummary::merge);
+        // contact loops: one pass over the particles instead of six. Done
+        // already by the last wall pass inside a run.
+        let summary = match self.begun.take() {
+            Some(s) => s,
+            None => self.start_pass(),
+        };
         self.time += dt;
         self.step += 1;
         if summary.bad.is_some() {
@@ -526,7 +499,7 @@ impl<L: ContactLaw> Simulation<L> {
 
         // Removal of particles that left; rebuild when particles or walls
         // moved more than half the skin.
-        let disp = if have_reference {
+        let disp = if self.neighbors.reference.len() == self.particles.len() {
             summary.max_disp2.sqrt() + self.neighbors.reference_error
         } else {
             f64::INFINITY
@@ -539,6 +512,8 @@ impl<L: ContactLaw> Simulation<L> {
             .fold(0.0, f64::max);
         if summary.leaving > 0 {
             let p = &self.particles;
+            let domain = self.config.domain;
+            let regions = &self.config.removal_regions;
             let keep: Vec<bool> = p
                 .position
                 .iter()
@@ -551,11 +526,37 @@ impl<L: ContactLaw> Simulation<L> {
             self.rebuild(false, None)?;
         }
         // Pair and wall forces, then the second half kick (fused into the
-        // wall pass), with a finiteness check.
-        if self.forces_then_kick(true) {
+        // wall pass, and with `chain` the next step's first pass too), with
+        // a finiteness check.
+        if self.forces_then_kick(true, chain) {
             return self.check_finite();
         }
         Ok(())
+    }
+
+    /// A step's first pass over every particle ([`start_chunk`]), chunk
+    /// by chunk in parallel.
+    fn start_pass(&mut self) -> PassSummary {
+        let p = &mut self.particles;
+        let start = StartStep {
+            dt: self.dt,
+            gravity: self.config.gravity,
+            domain: &self.config.domain,
+            regions: &self.config.removal_regions,
+            reference: self.neighbors.reference_for(p.len()),
+        };
+        p.velocity
+            .par_chunks_mut(PASS_CHUNK)
+            .zip(p.omega.par_chunks_mut(PASS_CHUNK))
+            .zip(p.position.par_chunks_mut(PASS_CHUNK))
+            .zip(p.force.par_chunks_mut(PASS_CHUNK).zip(p.torque.par_chunks_mut(PASS_CHUNK)))
+            .zip(p.mass.par_chunks(PASS_CHUNK).zip(p.radius.par_chunks(PASS_CHUNK)))
+            .enumerate()
+            .map(|(c, ((((vel, omega), pos), (force, torque)), (mass, radius)))| {
+                let state = ChunkState { vel, omega, pos, force, torque, mass, radius };
+                start_chunk(&start, c * PASS_CHUNK, state)
+            })
+            .reduce(PassSummary::default, PassSummary::merge)
     }
 
     /// Stops with the first particle (in index order) whose state is not finite.
@@ -586,12 +587,14 @@ impl<L: ContactLaw> Simulation<L> {
     /// work to the pool and sleep until it is done, two context switches
     /// per loop, which cost 10 % of a 2 000-particle collapse.
     pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
-        rayon::scope(|_| {
-            for _ in 0..n {
-                self.step()?;
+        let out = rayon::scope(|_| {
+            for k in 0..n {
+                self.advance(k + 1 < n)?;
             }
             Ok(())
-        })
+        });
+        self.begun = None;
+        out
     }
 
     /// Advances until `t_end` (s), on a rayon worker as [`Simulation::run`].
@@ -599,12 +602,16 @@ impl<L: ContactLaw> Simulation<L> {
         if !self.prepared {
             self.prepare()?;
         }
-        rayon::scope(|_| {
+        let out = rayon::scope(|_| {
             while self.time + 0.5 * self.dt < t_end {
-                self.step()?;
+                // Exactly the loop's test after this step's `time += dt`.
+                let chain = (self.time + self.dt) + 0.5 * self.dt < t_end;
+                self.advance(chain)?;
             }
             Ok(())
-        })
+        });
+        self.begun = None;
+        out
     }
 }
 

@@ -13,11 +13,18 @@ fn pour() -> Simulation {
 }
 
 fn pour_with(min_block: usize) -> Simulation {
-    let config = SimConfig {
+    pour_from(SimConfig { min_block, ..pour_config() })
+}
+
+fn pour_config() -> SimConfig {
+    SimConfig {
         domain: Domain { min: [0.0, 0.0, 0.0], max: [0.06, 0.03, 0.08], periodic: [false, true, false] },
-        min_block,
+        min_block: 32,
         ..SimConfig::default()
-    };
+    }
+}
+
+fn pour_from(config: SimConfig) -> Simulation {
     let c = PairCoefficients {
         restitution: 0.3,
         static_friction: 0.4,
@@ -107,4 +114,38 @@ fn checkpoint_restart_equals_an_uninterrupted_run() {
     let err = Simulation::restore(&path, HertzMindlinJkr::default()).err().expect("refused").to_string();
     assert!(err.contains("dem-engine-checkpoint-1"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Inside `run`, each wall pass begins the next step (its first half kick
+/// and drift): the result must be that of the steps taken one by one, with
+/// a moving mesh, a removal region taking particles out, periodic wraps and
+/// rebuilds on the way, on one thread and on two.
+#[test]
+fn a_run_equals_its_steps_taken_one_by_one() {
+    // Particles that come down near the right wall's foot are removed.
+    let leaky = || {
+        pour_from(SimConfig {
+            removal_regions: vec![Region { min: [0.045, 0.0, 0.0], max: [0.06, 0.03, 0.012] }],
+            ..pour_config()
+        })
+    };
+    for threads in [1, 2] {
+        let (by_run, by_steps) = with_threads(threads, || {
+            let mut a = leaky();
+            a.run(2500).unwrap();
+            a.run_until(a.time() + 500.0 * a.time_step()).unwrap();
+            let mut b = leaky();
+            for _ in 0..3000 {
+                b.step().unwrap();
+            }
+            (a, b)
+        });
+        assert!(by_run.removed_count() > 0 && by_run.rebuild_count() > 5, "{threads} threads");
+        assert_eq!(by_run.step_count(), 3000);
+        assert_eq!(state_hash(&by_run), state_hash(&by_steps), "{threads} threads");
+        assert_eq!(by_run.wall_loads(), by_steps.wall_loads(), "{threads} threads");
+        assert_eq!(by_run.removed_count(), by_steps.removed_count());
+        assert_eq!(by_run.rebuild_count(), by_steps.rebuild_count());
+        assert_eq!(by_run.time().to_bits(), by_steps.time().to_bits());
+    }
 }

@@ -149,6 +149,55 @@ fn nan_during_a_run_stops_with_step_and_particle() {
     }
 }
 
+/// A law that goes wrong on touching a wall: the NaN appears in the wall
+/// pass's kick, in the middle of a run (where that pass also begins the
+/// next step).
+struct PoisonedWalls(HertzMindlinJkr);
+
+impl dem_engine::dem_contact::ContactLaw for PoisonedWalls {
+    fn evaluate(&self, ctx: &mut dem_engine::dem_contact::ContactContext<'_>) {
+        self.0.evaluate(ctx);
+        if ctx.geometry.radius_j.is_infinite() && ctx.geometry.overlap > 0.0 {
+            ctx.forces.normal_elastic = f64::NAN;
+        }
+    }
+}
+
+#[test]
+fn nan_from_a_wall_mid_run_stops_as_the_steps_one_by_one_do() {
+    let sim = || {
+        let table = MaterialTable::single(Material::default(), PairCoefficients::default());
+        let mut s = Simulation::new(boxed(), PoisonedWalls(HertzMindlinJkr::default()), table).unwrap();
+        s.add_particles(&[
+            ParticleSpec::at_rest(Vec3::new(0.01, 0.02, 0.05), 2.5e-3, 0),
+            ParticleSpec::at_rest(Vec3::new(0.03, 0.02, 0.02), 2.5e-3, 0),
+        ])
+        .unwrap();
+        s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
+        s
+    };
+    let mut by_run = sim();
+    let e_run = by_run.run(1_000_000).unwrap_err();
+    let mut by_steps = sim();
+    let e_steps = loop {
+        if let Err(e) = by_steps.step() {
+            break e;
+        }
+    };
+    match (&e_run, &e_steps) {
+        (
+            EngineError::NonFinite { step, id, quantity },
+            EngineError::NonFinite { step: step_b, id: id_b, quantity: quantity_b },
+        ) => {
+            // Particle 1, lower, lands first, after some steps of falling.
+            assert!(*step > 100, "{e_run}");
+            assert_eq!((step, id, quantity), (step_b, id_b, quantity_b));
+            assert_eq!((*id, *quantity), (1, "velocity"));
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
 #[test]
 fn bad_config_fields_are_named() {
     let c = SimConfig { rayleigh_fraction: 0.0, ..SimConfig::default() };
