@@ -10,7 +10,7 @@ use std::process::Command;
 
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
-use dem_engine::bench_bed::{run_bed_with, BedArgs, BedModel};
+use dem_engine::bench_bed::{run_args, BedArgs, BedModel};
 
 /// Arguments of `bench-bed`.
 #[derive(Args)]
@@ -30,6 +30,11 @@ pub struct BenchBed {
     /// Timed steps.
     #[arg(long, default_value_t = BedArgs::default().steps)]
     steps: u64,
+    /// Time one thread against `--threads` (default 2) on the same bed,
+    /// segment by segment in turn: the scaling with the host's bursts of
+    /// load mostly taken out (`dem_engine::bench_paired`).
+    #[arg(long)]
+    paired: bool,
     /// Run the bed inside this process instead of `dem-bench-bed` (the
     /// same figures, but peak RSS then counts xtask's code too).
     #[arg(long)]
@@ -52,10 +57,10 @@ pub fn run(args: BenchBed) -> anyhow::Result<()> {
         threads: args.threads,
         settle: args.settle,
         steps: args.steps,
+        paired: args.paired,
     };
     if args.in_process {
-        let report = run_bed_with(&bed)?;
-        println!("{}", serde_json::to_string(&report)?);
+        println!("{}", run_args(&bed)?);
         return Ok(());
     }
     let exe = build_bench_binary()?;

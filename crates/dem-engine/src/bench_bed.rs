@@ -197,18 +197,21 @@ pub struct BedArgs {
     pub settle: u64,
     /// Timed steps. Default: 5 000.
     pub steps: u64,
+    /// Time one thread against `threads` (default two) on the same bed,
+    /// segment by segment in turn ([`crate::bench_paired`]). Default: false.
+    pub paired: bool,
 }
 
 impl Default for BedArgs {
     fn default() -> Self {
-        Self { n: 20, model: BedModel::Hertz, threads: None, settle: 20_000, steps: 5_000 }
+        Self { n: 20, model: BedModel::Hertz, threads: None, settle: 20_000, steps: 5_000, paired: false }
     }
 }
 
 impl BedArgs {
-    /// Parses `--n N --model hertz|jkr --threads T --settle S --steps K`
-    /// (each optional, `--opt value` or `--opt=value`); the error names the
-    /// option and the problem.
+    /// Parses `--n N --model hertz|jkr --threads T --settle S --steps K
+    /// --paired` (each optional, `--opt value` or `--opt=value`; `--paired`
+    /// takes no value); the error names the option and the problem.
     pub fn parse<I: IntoIterator<Item = String>>(args: I) -> Result<Self, String> {
         let mut out = Self::default();
         let mut it = args.into_iter();
@@ -222,6 +225,8 @@ impl BedArgs {
                 v.parse().map_err(|_| format!("{name}: '{v}' is not a whole number"))
             }
             match name.as_str() {
+                "--paired" if inline.is_none() => out.paired = true,
+                "--paired" => return Err("--paired takes no value".into()),
                 "--n" => out.n = number(&name, value()?)?,
                 "--threads" => out.threads = Some(number(&name, value()?)?),
                 "--settle" => out.settle = number(&name, value()?)?,
@@ -235,13 +240,18 @@ impl BedArgs {
                 }
                 _ => {
                     return Err(format!(
-                        "unknown option '{name}' (options: --n --model --threads --settle --steps)"
+                        "unknown option '{name}' (options: --n --model --threads --settle --steps --paired)"
                     ))
                 }
             }
         }
         if out.n == 0 || out.steps == 0 || out.threads == Some(0) {
             return Err("--n, --steps and --threads must be at least 1".into());
+        }
+        if out.paired && out.threads == Some(1) {
+            return Err(
+                "--threads: --paired compares one thread with --threads, which must be at least 2".into()
+            );
         }
         Ok(out)
     }
@@ -261,11 +271,15 @@ impl BedArgs {
         if let Some(t) = self.threads {
             v.push(format!("--threads={t}"));
         }
+        if self.paired {
+            v.push("--paired".into());
+        }
         v
     }
 }
 
-/// Runs the bed as `args` say, in a thread pool of `args.threads`.
+/// Runs the bed as `args` say, in a thread pool of `args.threads`
+/// (`args.paired` is not read: see [`run_args`]).
 pub fn run_bed_with(args: &BedArgs) -> Result<BedReport, EngineError> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
@@ -273,6 +287,20 @@ pub fn run_bed_with(args: &BedArgs) -> Result<BedReport, EngineError> {
     }
     let pool = pool.build().map_err(|e| EngineError::config("threads", e.to_string()))?;
     pool.install(|| run_bed(args.n, args.model, args.settle, args.steps))
+}
+
+/// Runs what `args` ask and gives its report as JSON: the bed
+/// ([`run_bed_with`]) or, with `paired`, one thread against `threads`
+/// (default 2) side by side ([`crate::bench_paired::run_paired`]).
+pub fn run_args(args: &BedArgs) -> Result<String, EngineError> {
+    let json = if args.paired {
+        let two = args.threads.unwrap_or(2);
+        let r = crate::bench_paired::run_paired(args.n, args.model, args.settle, args.steps, [1, two])?;
+        serde_json::to_string(&r)
+    } else {
+        serde_json::to_string(&run_bed_with(args)?)
+    };
+    json.map_err(|e| EngineError::config("report", e.to_string()))
 }
 
 /// FNV-1a over position and velocity bits, particles in id order.

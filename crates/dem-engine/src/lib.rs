@@ -28,6 +28,7 @@
 
 pub mod bench_bed;
 pub mod bench_ceiling;
+pub mod bench_paired;
 mod checkpoint;
 mod config;
 mod domain;

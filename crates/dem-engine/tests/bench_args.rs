@@ -10,8 +10,14 @@ fn parse(s: &str) -> Result<BedArgs, String> {
 #[test]
 fn options_parse_in_both_spellings_and_round_trip() {
     let a = parse("--n 40 --model=jkr --threads 2 --settle=100 --steps 7").unwrap();
-    assert_eq!(a, BedArgs { n: 40, model: BedModel::Jkr, threads: Some(2), settle: 100, steps: 7 });
+    assert_eq!(
+        a,
+        BedArgs { n: 40, model: BedModel::Jkr, threads: Some(2), settle: 100, steps: 7, paired: false }
+    );
     assert_eq!(BedArgs::parse(a.to_args()).unwrap(), a);
+    let p = parse("--paired --threads=3").unwrap();
+    assert_eq!((p.paired, p.threads), (true, Some(3)));
+    assert_eq!(BedArgs::parse(p.to_args()).unwrap(), p);
     let d = parse("").unwrap();
     assert_eq!(d, BedArgs::default());
     assert_eq!(BedArgs::parse(d.to_args()).unwrap(), d);
@@ -24,6 +30,8 @@ fn bad_options_name_the_option() {
     assert!(parse("--model dry").unwrap_err().contains("--model: 'dry'"));
     assert!(parse("--threads 0").unwrap_err().contains("--threads"));
     assert!(parse("--seed 3").unwrap_err().contains("unknown option '--seed'"));
+    assert!(parse("--paired=yes").unwrap_err().contains("--paired takes no value"));
+    assert!(parse("--paired --threads 1").unwrap_err().contains("at least 2"));
 }
 
 #[test]
@@ -56,5 +64,30 @@ fn the_timed_steps_run_in_segments_that_change_no_bit() {
     assert!(r.quiet_particle_steps_per_s >= r.particle_steps_per_s, "{r:?}");
     let mut one = build_bed(3, BedModel::Jkr).unwrap();
     one.run(settle + steps).unwrap();
+    assert_eq!(r.state_hash, format!("{:016x}", state_hash(&one)));
+}
+
+/// One thread against two on one bed, segment by segment: the final state
+/// is that of one run of all the steps (the pools change nothing
+/// computed), every segment is timed on both, and the figures agree with
+/// each other.
+#[test]
+fn the_paired_run_times_both_thread_counts_on_one_bed() {
+    use dem_engine::bench_bed::{build_bed, state_hash};
+    use dem_engine::bench_paired::run_paired;
+    let (settle, steps) = (20, 12);
+    let r = run_paired(3, BedModel::Hertz, settle, steps, [1, 2]).unwrap();
+    assert_eq!((r.threads, r.steps, r.segments), ([1, 2], 12, 12));
+    assert_eq!(r.segment_ratios.len(), 12);
+    let (lo, hi) = r.segment_ratios.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(lo <= r.median_ratio && r.median_ratio <= hi, "{r:?}");
+    for c in 0..2 {
+        assert!(r.quiet_particle_steps_per_s[c] >= r.particle_steps_per_s[c], "{r:?}");
+        let rate = r.particles as f64 * steps as f64 / r.seconds[c];
+        assert!((rate - r.particle_steps_per_s[c]).abs() <= 1e-9 * rate, "{r:?}");
+    }
+    assert!((r.overall_ratio - r.seconds[0] / r.seconds[1]).abs() < 1e-12);
+    let mut one = build_bed(3, BedModel::Hertz).unwrap();
+    one.run(settle + 2 * steps).unwrap();
     assert_eq!(r.state_hash, format!("{:016x}", state_hash(&one)));
 }

@@ -3,9 +3,10 @@
 //! `cargo xtask bench-bed` builds and runs it; see
 //! [`dem_engine::bench_bed`] for why the benchmark has its own binary.
 //!
-//! Options: `--n N --model hertz|jkr --threads T --settle S --steps K`.
+//! Options: `--n N --model hertz|jkr --threads T --settle S --steps K
+//! --paired`.
 
-use dem_engine::bench_bed::{run_bed_with, BedArgs};
+use dem_engine::bench_bed::{run_args, BedArgs};
 
 fn main() {
     let args = match BedArgs::parse(std::env::args().skip(1)) {
@@ -15,12 +16,8 @@ fn main() {
             std::process::exit(2);
         }
     };
-    match run_bed_with(&args).map(|r| serde_json::to_string(&r)) {
-        Ok(Ok(json)) => println!("{json}"),
-        Ok(Err(e)) => {
-            eprintln!("dem-bench-bed: writing the report: {e}");
-            std::process::exit(1);
-        }
+    match run_args(&args) {
+        Ok(json) => println!("{json}"),
         Err(e) => {
             eprintln!("dem-bench-bed: {e}");
             std::process::exit(1);
