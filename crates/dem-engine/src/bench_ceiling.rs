@@ -19,6 +19,16 @@
 //! thread running its half of the three phases with a spinning barrier
 //! between them (`rayon::broadcast`, so both threads take part). The gap
 //! between the two is what fusing a step's regions could gain.
+//!
+//! A dependent chain leaves most of a core idle, waiting on each result:
+//! two threads scale it fully even on the two hardware threads of one SMT
+//! core. So the report also times, at one region size, two kinds of work
+//! that fill a core ([`KindPoint`]): eight independent chains a half
+//! (limited by the core's floating-point units, which SMT siblings
+//! share) and a sum streamed over 4 MiB a half (limited by the caches and
+//! memory, which any two cores share in part). Where these scale much
+//! less than the chain, the host's two threads share hardware, and work
+//! of that kind (the bed's particle passes) cannot reach 2× there.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -67,6 +77,65 @@ pub struct CeilingPoint {
     pub step_one_region_speedup: f64,
 }
 
+/// What fills a core in a [`KindPoint`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WorkKind {
+    /// One dependent chain of multiply-adds (latency-bound).
+    Chain,
+    /// Eight independent chains interleaved (bound by the floating-point
+    /// units' throughput).
+    Parallel8,
+    /// A sum streamed over a 4 MiB array (bound by the caches and memory).
+    Stream,
+}
+
+/// One kind of work's scaling, a `rayon::join` a region.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct KindPoint {
+    /// The work.
+    pub kind: WorkKind,
+    /// Both halves one after the other on one thread (µs a region).
+    pub serial_us: f64,
+    /// The halves as a `rayon::join` on two threads (µs a region).
+    pub parallel_us: f64,
+    /// `serial_us / parallel_us`.
+    pub speedup: f64,
+}
+
+/// Eight independent chains over `x`, `sweeps` times.
+fn parallel8(x: &[f64], sweeps: usize) -> f64 {
+    let mut acc = [0.0f64; 8];
+    for _ in 0..sweeps {
+        for c in x.chunks_exact(8) {
+            for k in 0..8 {
+                acc[k] = acc[k] * 0.999_999 + c[k] * 1e-9;
+            }
+        }
+    }
+    std::hint::black_box(acc.iter().sum())
+}
+
+/// A sum over `x` (four accumulators, so that loads, not additions, bound
+/// it), `sweeps` times.
+fn stream(x: &[f64], sweeps: usize) -> f64 {
+    let mut acc = [0.0f64; 4];
+    for _ in 0..sweeps {
+        for c in x.chunks_exact(4) {
+            for k in 0..4 {
+                acc[k] += c[k];
+            }
+        }
+    }
+    std::hint::black_box(acc.iter().sum())
+}
+
+/// One half's work of a [`KindPoint`].
+type Work = dyn Fn(&[f64]) -> f64 + Sync;
+
+/// Values a half of the stream kind: 4 MiB, beyond one core's L2 here.
+const STREAM_LEN: usize = 1 << 19;
+
 /// A barrier for the two threads of the pool that spins instead of
 /// sleeping (the phases it separates last microseconds to milliseconds).
 struct SpinBarrier {
@@ -95,6 +164,10 @@ pub struct CeilingReport {
     pub threads: usize,
     /// One entry per region size.
     pub points: Vec<CeilingPoint>,
+    /// Each kind of work at one region size (the chain's at 64 sweeps of
+    /// [`CeilingArgs::half_len`] values, about 1 ms on one thread; the
+    /// others as many sweeps as take about as long).
+    pub kinds: Vec<KindPoint>,
 }
 
 /// A dependent chain of multiply-adds over `x`, `sweeps` times.
@@ -166,7 +239,40 @@ pub fn run_ceiling(args: &CeilingArgs) -> Result<CeilingReport, rayon::ThreadPoo
             })
             .collect()
     });
-    Ok(CeilingReport { threads: 2, points })
+    let big: Vec<f64> = (0..STREAM_LEN).map(|i| i as f64 * 1e-6).collect();
+    let big2 = big.clone();
+    let kinds = pool.install(|| {
+        let kinds: [(WorkKind, &Work, &[f64], &[f64]); 3] = [
+            (WorkKind::Chain, &|x| chain(x, 64), &a, &b),
+            // Eight chains do about eight times the work a sweep.
+            (WorkKind::Parallel8, &|x| parallel8(x, 64 * 4), &a, &b),
+            (WorkKind::Stream, &|x| stream(x, 1), &big, &big2),
+        ];
+        kinds
+            .into_iter()
+            .map(|(kind, f, x, y)| {
+                let regions = (args.regions / 64).max(21);
+                let serial = least(args.rounds, || {
+                    for _ in 0..regions {
+                        f(x);
+                        f(y);
+                    }
+                });
+                let joins = least(args.rounds, || {
+                    for _ in 0..regions {
+                        rayon::join(|| f(x), || f(y));
+                    }
+                });
+                KindPoint {
+                    kind,
+                    serial_us: serial * 1e6 / regions as f64,
+                    parallel_us: joins * 1e6 / regions as f64,
+                    speedup: serial / joins,
+                }
+            })
+            .collect()
+    });
+    Ok(CeilingReport { threads: 2, points, kinds })
 }
 
 #[cfg(test)]
@@ -186,6 +292,11 @@ mod tests {
             for x in [p.serial_us, p.parallel_us, p.speedup, p.step_one_region_speedup] {
                 assert!(x.is_finite() && x > 0.0, "{p:?}");
             }
+        }
+        let kinds: Vec<WorkKind> = r.kinds.iter().map(|k| k.kind).collect();
+        assert_eq!(kinds, [WorkKind::Chain, WorkKind::Parallel8, WorkKind::Stream]);
+        for k in &r.kinds {
+            assert!(k.serial_us > 0.0 && k.speedup.is_finite() && k.speedup > 0.0, "{k:?}");
         }
     }
 }
