@@ -24,6 +24,17 @@ fn cell_size_for(r_max: f64, max_gap: f64, skin: f64) -> f64 {
     (2.0 * r_max + max_gap + skin).max(1e-9)
 }
 
+/// The inputs of a step's first pass over `n` particles.
+fn start_step<'a>(config: &'a SimConfig, dt: f64, neighbors: &'a NeighborList, n: usize) -> StartStep<'a> {
+    StartStep {
+        dt,
+        gravity: config.gravity,
+        domain: &config.domain,
+        regions: &config.removal_regions,
+        reference: neighbors.reference_for(n),
+    }
+}
+
 /// A DEM simulation with contact law `L`.
 ///
 /// Build it with [`Simulation::new`], add particles and walls, then call
@@ -440,13 +451,7 @@ impl<L: ContactLaw> Simulation<L> {
                 reference: w.reference_point(t),
             })
             .collect();
-        let start = StartStep {
-            dt: self.dt,
-            gravity: self.config.gravity,
-            domain: &self.config.domain,
-            regions: &self.config.removal_regions,
-            reference: self.neighbors.reference_for(p.len()),
-        };
+        let start = start_step(&self.config, self.dt, &self.neighbors, p.len());
         let motion = Motion {
             pos: &mut p.position,
             vel: &mut p.velocity,
@@ -538,13 +543,7 @@ impl<L: ContactLaw> Simulation<L> {
     /// by chunk in parallel.
     fn start_pass(&mut self) -> PassSummary {
         let p = &mut self.particles;
-        let start = StartStep {
-            dt: self.dt,
-            gravity: self.config.gravity,
-            domain: &self.config.domain,
-            regions: &self.config.removal_regions,
-            reference: self.neighbors.reference_for(p.len()),
-        };
+        let start = start_step(&self.config, self.dt, &self.neighbors, p.len());
         p.velocity
             .par_chunks_mut(PASS_CHUNK)
             .zip(p.omega.par_chunks_mut(PASS_CHUNK))
