@@ -21,6 +21,7 @@ use dem_contact::{HertzMindlinJkr, Material, PairCoefficients, RollingResistance
 use serde::{Deserialize, Serialize};
 
 use crate::config::SimConfig;
+use crate::counters::PhaseMicros;
 use crate::domain::Domain;
 use crate::error::EngineError;
 use crate::insertion::Lattice;
@@ -125,6 +126,9 @@ pub struct BedReport {
     pub state_hash: String,
     /// Neighbour-list rebuilds during the timed steps.
     pub rebuilds: u64,
+    /// Where the timed steps' time went, µs a step (the simulation's
+    /// counters, on for the timed steps only).
+    pub phase_us_per_step: PhaseMicros,
     /// Pairs in the neighbour list at the end (within the skin).
     pub neighbor_pairs: usize,
 }
@@ -141,6 +145,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
     let mut sim = build_bed(n, model)?;
     sim.run(settle)?;
     let r0 = sim.rebuild_count();
+    sim.enable_counters(true);
     let np = sim.particles().len();
     let segments = SEGMENTS.min(steps);
     let length = steps.div_ceil(segments.max(1));
@@ -171,6 +176,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         baseline_rss_bytes,
         state_hash: format!("{:016x}", state_hash(&sim)),
         rebuilds: sim.rebuild_count() - r0,
+        phase_us_per_step: sim.phase_times().micros_per_step(),
         neighbor_pairs: sim.neighbors().pair_count(),
     })
 }

@@ -31,6 +31,7 @@ pub mod bench_ceiling;
 pub mod bench_paired;
 mod checkpoint;
 mod config;
+mod counters;
 mod domain;
 mod error;
 mod forces;
@@ -49,6 +50,7 @@ mod wall_contacts;
 pub mod walls;
 
 pub use config::{Region, SimConfig};
+pub use counters::{PhaseMicros, PhaseTimes};
 pub use domain::Domain;
 pub use error::EngineError;
 pub use grid::Grid;

@@ -4,6 +4,7 @@ use dem_contact::{rayleigh_time_step, ContactLaw, HertzMindlinJkr, PairCoefficie
 use rayon::prelude::*;
 
 use crate::config::SimConfig;
+use crate::counters::{Counters, PhaseTimes};
 use crate::error::EngineError;
 use crate::forces::{pair_forces, wall_forces, Motion, Shared, WallNow};
 use crate::grid::Grid;
@@ -82,6 +83,8 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     /// wall pass (its first half kick and drift done): what its first pass
     /// found. `None` whenever a caller can see the state.
     pub(crate) begun: Option<PassSummary>,
+    /// Time per phase, when enabled ([`Simulation::enable_counters`]).
+    pub(crate) counters: Counters,
 }
 
 impl<L: ContactLaw> Simulation<L> {
@@ -117,6 +120,7 @@ impl<L: ContactLaw> Simulation<L> {
             gap_radius: 0.0,
             cell_size: 0.0,
             begun: None,
+            counters: Counters::default(),
         })
     }
 
@@ -256,6 +260,23 @@ impl<L: ContactLaw> Simulation<L> {
     /// The time step (s); 0 before the first step or [`Simulation::prepare`].
     pub fn time_step(&self) -> f64 {
         self.dt
+    }
+
+    /// Starts (or with `false` stops) timing each phase of the steps that
+    /// follow, adding to what was counted before ([`PhaseTimes`]). Off by
+    /// default; on, a step reads the clock a few times.
+    pub fn enable_counters(&mut self, on: bool) {
+        self.counters.enabled = on;
+    }
+
+    /// The time per phase counted so far.
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.counters.times
+    }
+
+    /// Forgets the time counted so far (the counters stay as they are).
+    pub fn reset_phase_times(&mut self) {
+        self.counters.times = PhaseTimes::default();
     }
 
     /// Neighbour-list rebuilds so far.
@@ -431,6 +452,7 @@ impl<L: ContactLaw> Simulation<L> {
             dt: self.dt,
         };
         let pairs = Shared { pos: &p.position, vel: &p.velocity, omega: &p.omega, ..shared };
+        let t0 = self.counters.start();
         pair_forces(
             &self.law,
             &pairs,
@@ -439,6 +461,8 @@ impl<L: ContactLaw> Simulation<L> {
             &mut p.torque,
             &mut self.block_contacts,
         );
+        Counters::add(t0, &mut self.counters.times.pair_loop);
+        let t0 = self.counters.start();
         let t = self.time;
         let walls: Vec<WallNow<'_>> = self
             .walls
@@ -472,6 +496,7 @@ impl<L: ContactLaw> Simulation<L> {
         );
         self.wall_loads = pass.loads;
         self.begun = pass.next;
+        Counters::add(t0, &mut self.counters.times.wall_pass);
         pass.bad
     }
 
@@ -494,10 +519,21 @@ impl<L: ContactLaw> Simulation<L> {
         // already by the last wall pass inside a run.
         let summary = match self.begun.take() {
             Some(s) => s,
-            None => self.start_pass(),
+            None => {
+                let t0 = self.counters.start();
+                let s = self.start_pass();
+                Counters::add(t0, &mut self.counters.times.first_pass);
+                if self.counters.enabled {
+                    self.counters.times.first_passes += 1;
+                }
+                s
+            }
         };
         self.time += dt;
         self.step += 1;
+        if self.counters.enabled {
+            self.counters.times.steps += 1;
+        }
         if summary.bad.is_some() {
             return self.check_finite();
         }
@@ -515,6 +551,7 @@ impl<L: ContactLaw> Simulation<L> {
             .zip(&self.wall_disp_at_build)
             .map(|(w, d0)| (w.motion.displacement(self.time) - d0).norm())
             .fold(0.0, f64::max);
+        let t0 = self.counters.start();
         if summary.leaving > 0 {
             let p = &self.particles;
             let domain = self.config.domain;
@@ -530,6 +567,7 @@ impl<L: ContactLaw> Simulation<L> {
             self.dirty = false;
             self.rebuild(false, None)?;
         }
+        Counters::add(t0, &mut self.counters.times.rebuild);
         // Pair and wall forces, then the second half kick (fused into the
         // wall pass, and with `chain` the next step's first pass too), with
         // a finiteness check.

@@ -149,3 +149,31 @@ fn a_run_equals_its_steps_taken_one_by_one() {
         assert_eq!(by_run.time().to_bits(), by_steps.time().to_bits());
     }
 }
+
+/// The phase counters count every step, see the fused first pass inside a
+/// run (a step's own first pass runs only at each `run` call's first
+/// step, but at every `step` call), and change no bit.
+#[test]
+fn counters_time_the_phases_and_change_no_bit() {
+    use std::time::Duration;
+    let mut plain = pour();
+    plain.run(400).unwrap();
+    let mut counted = pour();
+    counted.run(100).unwrap();
+    assert_eq!(counted.phase_times(), PhaseTimes::default(), "off by default");
+    counted.enable_counters(true);
+    counted.run(200).unwrap();
+    let t = counted.phase_times();
+    assert_eq!(t.steps, 200);
+    assert!(t.pair_loop > Duration::ZERO && t.wall_pass > Duration::ZERO, "{t:?}");
+    // One first pass of its own for the whole run.
+    assert_eq!(t.first_passes, 1);
+    counted.reset_phase_times();
+    for _ in 0..100 {
+        counted.step().unwrap();
+    }
+    let t = counted.phase_times();
+    assert_eq!((t.steps, t.first_passes), (100, 100));
+    assert!(t.first_pass > Duration::ZERO);
+    assert_eq!(state_hash(&plain), state_hash(&counted));
+}
