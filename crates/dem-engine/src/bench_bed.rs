@@ -152,6 +152,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
     let mut seconds = 0.0;
     let mut quiet: f64 = 0.0;
     let mut left = steps;
+    let mut segments = 0;
     while left > 0 {
         let k = length.min(left);
         let t0 = Instant::now();
@@ -160,6 +161,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         seconds += t;
         quiet = quiet.max(np as f64 * k as f64 / t);
         left -= k;
+        segments += 1;
     }
     Ok(BedReport {
         particles: np,
@@ -168,7 +170,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         model,
         seconds,
         particle_steps_per_s: np as f64 * steps as f64 / seconds,
-        segments: steps.div_ceil(length.max(1)),
+        segments,
         quiet_particle_steps_per_s: quiet,
         contacts_per_particle: coordination_number(&sim),
         kinetic_energy: sim.particles().kinetic_energy(),
@@ -287,12 +289,16 @@ impl BedArgs {
 /// Runs the bed as `args` say, in a thread pool of `args.threads`
 /// (`args.paired` is not read: see [`run_args`]).
 pub fn run_bed_with(args: &BedArgs) -> Result<BedReport, EngineError> {
+    thread_pool(args.threads)?.install(|| run_bed(args.n, args.model, args.settle, args.steps))
+}
+
+/// A thread pool of `threads` (`None`: rayon's default, all cores).
+pub(crate) fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, EngineError> {
     let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
+    if let Some(t) = threads {
         pool = pool.num_threads(t);
     }
-    let pool = pool.build().map_err(|e| EngineError::config("threads", e.to_string()))?;
-    pool.install(|| run_bed(args.n, args.model, args.settle, args.steps))
+    pool.build().map_err(|e| EngineError::config("threads", e.to_string()))
 }
 
 /// Runs what `args` ask and gives its report as JSON: the bed

@@ -18,7 +18,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::bench_bed::{build_bed, proc_status_bytes, state_hash, BedModel, SEGMENTS};
+use crate::bench_bed::{build_bed, proc_status_bytes, state_hash, thread_pool, BedModel, SEGMENTS};
 use crate::error::EngineError;
 
 /// What `bench-bed --paired` prints.
@@ -63,13 +63,7 @@ pub fn run_paired(
     steps: u64,
     threads: [usize; 2],
 ) -> Result<PairedReport, EngineError> {
-    let pool = |t: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build()
-            .map_err(|e| EngineError::config("threads", e.to_string()))
-    };
-    let pools = [pool(threads[0])?, pool(threads[1])?];
+    let pools = [thread_pool(Some(threads[0]))?, thread_pool(Some(threads[1]))?];
     let mut sim = build_bed(n, model)?;
     let wider = usize::from(threads[1] > threads[0]);
     pools[wider].install(|| sim.run(settle))?;

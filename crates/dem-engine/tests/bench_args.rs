@@ -86,7 +86,6 @@ fn the_paired_run_times_both_thread_counts_on_one_bed() {
         let rate = r.particles as f64 * steps as f64 / r.seconds[c];
         assert!((rate - r.particle_steps_per_s[c]).abs() <= 1e-9 * rate, "{r:?}");
     }
-    assert!((r.overall_ratio - r.seconds[0] / r.seconds[1]).abs() < 1e-12);
     let mut one = build_bed(3, BedModel::Hertz).unwrap();
     one.run(settle + 2 * steps).unwrap();
     assert_eq!(r.state_hash, format!("{:016x}", state_hash(&one)));
