@@ -138,6 +138,19 @@ pub struct BedReport {
 /// 5 000, 0.2-0.6 s of the 8 000 bed): 20.
 pub const SEGMENTS: u64 = 20;
 
+/// The lengths of the segments `steps` timed steps run in: [`SEGMENTS`]
+/// (fewer for fewer steps) of ⌈steps / segments⌉, the last one shorter.
+pub(crate) fn segment_lengths(steps: u64) -> Vec<u64> {
+    let length = steps.div_ceil(SEGMENTS.min(steps).max(1)).max(1);
+    let mut out = Vec::new();
+    let mut left = steps;
+    while left > 0 {
+        out.push(length.min(left));
+        left -= length.min(left);
+    }
+    out
+}
+
 /// Runs `settle` untimed steps then `steps` timed ones, in [`SEGMENTS`]
 /// segments (the same bits as one run: a run equals its steps one by one).
 pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<BedReport, EngineError> {
@@ -147,21 +160,15 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
     let r0 = sim.rebuild_count();
     sim.enable_counters(true);
     let np = sim.particles().len();
-    let segments = SEGMENTS.min(steps);
-    let length = steps.div_ceil(segments.max(1));
+    let lengths = segment_lengths(steps);
     let mut seconds = 0.0;
     let mut quiet: f64 = 0.0;
-    let mut left = steps;
-    let mut segments = 0;
-    while left > 0 {
-        let k = length.min(left);
+    for &k in &lengths {
         let t0 = Instant::now();
         sim.run(k)?;
         let t = t0.elapsed().as_secs_f64();
         seconds += t;
         quiet = quiet.max(np as f64 * k as f64 / t);
-        left -= k;
-        segments += 1;
     }
     Ok(BedReport {
         particles: np,
@@ -170,7 +177,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         model,
         seconds,
         particle_steps_per_s: np as f64 * steps as f64 / seconds,
-        segments,
+        segments: lengths.len() as u64,
         quiet_particle_steps_per_s: quiet,
         contacts_per_particle: coordination_number(&sim),
         kinetic_energy: sim.particles().kinetic_energy(),

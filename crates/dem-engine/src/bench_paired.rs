@@ -3,8 +3,8 @@
 //!
 //! On a shared host the load comes and goes in bursts of seconds to
 //! minutes: two separate bed runs, one on each thread count, can differ by
-//! 30 % for the host alone (session 17: one thread 10.6-14.3 s for the
-//! same run within minutes), which buries a question like "is two threads
+//! 40 % for the host alone (session 17: one thread 10.6-15.0 s for the
+//! same run within the hour), which buries a question like "is two threads
 //! 1.8 times one". Here one settled bed is run in segments, each segment
 //! on one thread count then the next segment on the other (the order
 //! swapped every segment, so a slow drift in the host's speed falls on
@@ -18,7 +18,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::bench_bed::{build_bed, proc_status_bytes, state_hash, thread_pool, BedModel, SEGMENTS};
+use crate::bench_bed::{build_bed, proc_status_bytes, segment_lengths, state_hash, thread_pool, BedModel};
 use crate::error::EngineError;
 
 /// What `bench-bed --paired` prints.
@@ -32,7 +32,7 @@ pub struct PairedReport {
     pub threads: [usize; 2],
     /// Timed steps on each thread count.
     pub steps: u64,
-    /// Segments on each thread count ([`SEGMENTS`], fewer for fewer steps).
+    /// Segments on each thread count ([`crate::bench_bed::SEGMENTS`], fewer for fewer steps).
     pub segments: u64,
     /// Wall-clock seconds on each thread count, all its segments.
     pub seconds: [f64; 2],
@@ -68,15 +68,10 @@ pub fn run_paired(
     let wider = usize::from(threads[1] > threads[0]);
     pools[wider].install(|| sim.run(settle))?;
     let np = sim.particles().len();
-    let segments = SEGMENTS.min(steps);
-    let length = steps.div_ceil(segments.max(1));
     let mut seconds = [0.0; 2];
     let mut quiet = [0.0f64; 2];
     let mut ratios = Vec::new();
-    let mut left = steps;
-    let mut k = 0usize;
-    while left > 0 {
-        let len = length.min(left);
+    for (k, len) in segment_lengths(steps).into_iter().enumerate() {
         let mut t = [0.0; 2];
         // Alternate which count goes first.
         for which in [k % 2, 1 - k % 2] {
@@ -89,8 +84,6 @@ pub fn run_paired(
             quiet[c] = quiet[c].max(np as f64 * len as f64 / t[c]);
         }
         ratios.push(t[0] / t[1]);
-        left -= len;
-        k += 1;
     }
     Ok(PairedReport {
         particles: np,

@@ -8,7 +8,9 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 /// Time spent in each phase of the steps counted. Not simulation state: a
-/// checkpoint does not store it and no result depends on it.
+/// checkpoint does not store it and no result depends on it. `pair_loop`
+/// and `wall_pass` also count the force evaluation of
+/// `Simulation::prepare` when the counters are on before the first step.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseTimes {
     /// Steps counted.
@@ -29,8 +31,6 @@ pub struct PhaseTimes {
     /// run, the next step's first pass on each chunk.
     pub wall_pass: Duration,
 }
-// (`pair_loop` and `wall_pass` also count the force evaluation of
-// `Simulation::prepare`, when the counters are on before the first step.)
 
 /// [`PhaseTimes`] as µs a step (zeros before any step counted).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
