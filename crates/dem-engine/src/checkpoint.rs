@@ -18,6 +18,7 @@ use crate::materials::MaterialTable;
 use crate::neighbor::NeighborList;
 use crate::particles::Particles;
 use crate::simulation::Simulation;
+use crate::symmetry::MirrorPairs;
 use crate::wall_contacts::{MeshCandidates, PlaneCandidates, WallContacts};
 use crate::walls::{Wall, WallLoad};
 
@@ -43,6 +44,9 @@ struct State {
     next_id: u64,
     neighbors: NeighborList,
     wall_hist: WallContacts,
+    /// Absent from checkpoints written before symmetry planes: none.
+    #[serde(default)]
+    mirror: MirrorPairs,
     mesh_cand: MeshCandidates,
     /// Absent from checkpoints written before the plane lists: every plane
     /// is then checked until the next rebuild (the same contacts).
@@ -77,6 +81,7 @@ impl<L: ContactLaw> Simulation<L> {
             next_id: self.next_id,
             neighbors: self.neighbors.clone(),
             wall_hist: self.wall_hist.clone(),
+            mirror: self.mirror.clone(),
             mesh_cand: self.mesh_cand.clone(),
             plane_cand: self.plane_cand.clone(),
             wall_disp_at_build: self.wall_disp_at_build.clone(),
@@ -125,6 +130,7 @@ impl<L: ContactLaw> Simulation<L> {
         sim.next_id = s.next_id;
         sim.neighbors = s.neighbors;
         sim.wall_hist = s.wall_hist;
+        sim.mirror = s.mirror;
         sim.mesh_cand = s.mesh_cand;
         sim.plane_cand = s.plane_cand;
         sim.wall_disp_at_build = s.wall_disp_at_build;

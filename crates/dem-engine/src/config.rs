@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::domain::Domain;
 use crate::error::EngineError;
+use crate::symmetry::SymmetryPlane;
 
 /// An axis-aligned region (m).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -79,6 +80,11 @@ pub struct SimConfig {
     pub max_initial_overlap: f64,
     /// Particles entering any of these regions are removed. Default: none.
     pub removal_regions: Vec<Region>,
+    /// A plane of mirror symmetry: the particles are the half of a
+    /// symmetric system below it, and touch the images of the particles
+    /// near it ([`crate::symmetry`]). Default: none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub symmetry: Option<SymmetryPlane>,
 }
 
 impl Default for SimConfig {
@@ -95,6 +101,7 @@ impl Default for SimConfig {
             min_block: 128,
             max_initial_overlap: 0.05,
             removal_regions: Vec::new(),
+            symmetry: None,
         }
     }
 }
@@ -132,6 +139,9 @@ impl SimConfig {
         }
         for (k, r) in self.removal_regions.iter().enumerate() {
             r.validate(&format!("removal_regions[{k}]"))?;
+        }
+        if let Some(plane) = &self.symmetry {
+            plane.validate(&self.domain)?;
         }
         Ok(())
     }

@@ -57,6 +57,17 @@ pub enum EngineError {
         /// Position z (m).
         z: f64,
     },
+    /// A particle lies beyond the plane of symmetry
+    /// ([`crate::SymmetryPlane`]): particles live below it.
+    #[error("particle {id} at {coordinate} m lies beyond the plane of symmetry at {plane} m (particles must stay below it)")]
+    BeyondSymmetryPlane {
+        /// Particle id.
+        id: u64,
+        /// Its coordinate along the plane's axis (m).
+        coordinate: f64,
+        /// The plane's position (m).
+        plane: f64,
+    },
     /// A state became NaN or infinite during a run.
     #[error("step {step}: particle {id} has a non-finite {quantity}")]
     NonFinite {

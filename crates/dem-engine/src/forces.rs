@@ -47,10 +47,20 @@ pub(crate) struct Shared<'a> {
 }
 
 /// Result of one interacting pair: force on i, torques on i and j.
-struct PairOut {
-    f: Vec3,
-    ti: Vec3,
-    tj: Vec3,
+pub(crate) struct PairOut {
+    pub f: Vec3,
+    pub ti: Vec3,
+    pub tj: Vec3,
+}
+
+/// The partner of particle i in a contact: a particle, or a particle's
+/// mirror image ([`crate::symmetry`]).
+pub(crate) struct Other {
+    /// `x_i − x_partner` (nearest periodic image).
+    pub d: Vec3,
+    pub radius: f64,
+    pub mass: f64,
+    pub material: u16,
 }
 
 #[inline(always)]
@@ -61,9 +71,29 @@ fn pair_kernel<L: ContactLaw, H: HistorySlot>(
     j: usize,
     slot: &mut H,
 ) -> Option<PairOut> {
-    let d = s.domain.delta(&s.pos[i], &s.pos[j]);
-    let (ri, rj) = (s.radius[i], s.radius[j]);
-    let (mi, mj) = (s.material[i], s.material[j]);
+    let other = Other {
+        d: s.domain.delta(&s.pos[i], &s.pos[j]),
+        radius: s.radius[j],
+        mass: s.mass[j],
+        material: s.material[j],
+    };
+    contact_kernel(law, s, i, other, || (s.vel[j], s.omega[j]), slot)
+}
+
+/// The contact of particle i with `o`, whose velocity and angular
+/// velocity `motion` gives (read only when they touch).
+#[inline(always)]
+pub(crate) fn contact_kernel<L: ContactLaw, H: HistorySlot>(
+    law: &L,
+    s: &Shared<'_>,
+    i: usize,
+    o: Other,
+    motion: impl FnOnce() -> (Vec3, Vec3),
+    slot: &mut H,
+) -> Option<PairOut> {
+    let d = o.d;
+    let (ri, rj) = (s.radius[i], o.radius);
+    let (mi, mj) = (s.material[i], o.material);
     let cut = ri + rj + s.matrix.gap(mi, mj);
     let dist2 = d.norm_squared();
     if dist2 >= cut * cut || dist2 == 0.0 {
@@ -74,13 +104,14 @@ fn pair_kernel<L: ContactLaw, H: HistorySlot>(
         }
         return None;
     }
+    let (vel_j, omega_j) = motion();
     let dist = dist2.sqrt();
     let n = d / dist;
     let delta = ri + rj - dist;
     let (ai, aj) = (ri - 0.5 * delta, rj - 0.5 * delta);
-    let v_rel = s.vel[i] - s.vel[j] - (s.omega[i] * ai + s.omega[j] * aj).cross(&n);
-    let g = ContactGeometry::new(delta, n, ri, rj, s.mass[i], s.mass[j]);
-    let k = ContactKinematics { v_rel, omega_rel: s.omega[i] - s.omega[j] };
+    let v_rel = s.vel[i] - vel_j - (s.omega[i] * ai + omega_j * aj).cross(&n);
+    let g = ContactGeometry::new(delta, n, ri, rj, s.mass[i], o.mass);
+    let k = ContactKinematics { v_rel, omega_rel: s.omega[i] - omega_j };
     let mut h = slot.load();
     let out = evaluate(law, s.matrix.get(mi, mj), g, k, s.dt, &mut h);
     if !out.interacting {

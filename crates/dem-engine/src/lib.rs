@@ -45,6 +45,7 @@ pub mod observe;
 pub mod parallel;
 mod particles;
 mod simulation;
+pub mod symmetry;
 pub mod vtk;
 mod wall_contacts;
 pub mod walls;
@@ -59,6 +60,7 @@ pub use neighbor::NeighborList;
 pub use particles::{ParticleSpec, Particles};
 pub use seeded_rng::Rng;
 pub use simulation::Simulation;
+pub use symmetry::{MirrorPairs, SymmetryPlane};
 pub use walls::{Wall, WallLoad, WallMotion, WallShape};
 
 pub use dem_contact;

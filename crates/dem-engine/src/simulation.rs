@@ -12,6 +12,7 @@ use crate::integrate::{start_chunk, ChunkState, PassSummary, StartStep};
 use crate::materials::{MaterialTable, PairMatrix};
 use crate::neighbor::{BuildInput, NeighborList};
 use crate::particles::{ParticleSpec, Particles};
+use crate::symmetry::MirrorPairs;
 use crate::wall_contacts::{MeshCandidates, PlaneCandidates, WallContacts};
 use crate::walls::{Wall, WallLoad};
 
@@ -54,6 +55,8 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     pub(crate) next_id: u64,
     pub(crate) neighbors: NeighborList,
     pub(crate) wall_hist: WallContacts,
+    /// Pairs of a particle and a mirror image, with a symmetry plane.
+    pub(crate) mirror: MirrorPairs,
     pub(crate) mesh_cand: MeshCandidates,
     pub(crate) plane_cand: PlaneCandidates,
     pub(crate) wall_disp_at_build: Vec<Vec3>,
@@ -105,6 +108,7 @@ impl<L: ContactLaw> Simulation<L> {
             next_id: 0,
             neighbors: NeighborList::default(),
             wall_hist: WallContacts::default(),
+            mirror: MirrorPairs::default(),
             mesh_cand: MeshCandidates::default(),
             plane_cand: PlaneCandidates::default(),
             wall_disp_at_build: Vec::new(),
@@ -294,6 +298,12 @@ impl<L: ContactLaw> Simulation<L> {
         &self.neighbors
     }
 
+    /// The pairs of a particle and a mirror image (empty without
+    /// [`SimConfig::symmetry`]).
+    pub fn mirror_pairs(&self) -> &MirrorPairs {
+        &self.mirror
+    }
+
     /// The material pair constants.
     pub fn pair_matrix(&self) -> &PairMatrix {
         &self.matrix
@@ -351,13 +361,13 @@ impl<L: ContactLaw> Simulation<L> {
 
     fn check_initial_overlaps(&self) -> Result<(), EngineError> {
         let p = &self.particles;
-        let nl = &self.neighbors;
         let limit = self.config.max_initial_overlap;
-        let check = |i: usize, j: usize| -> Result<(), EngineError> {
+        // `image`: the partner's position as i sees it.
+        let check = |i: usize, j: usize, image: &dyn Fn(&Vec3) -> Vec3| -> Result<(), EngineError> {
             if p.id[i] < self.checked_ids && p.id[j] < self.checked_ids {
                 return Ok(());
             }
-            let d = self.config.domain.delta(&p.position[i], &p.position[j]).norm();
+            let d = self.config.domain.delta(&p.position[i], &image(&p.position[j])).norm();
             let overlap = p.radius[i] + p.radius[j] - d;
             let ratio = overlap / p.radius[i].min(p.radius[j]);
             if ratio > limit {
@@ -365,8 +375,14 @@ impl<L: ContactLaw> Simulation<L> {
             }
             Ok(())
         };
-        for (i, j) in nl.pairs() {
-            check(i, j)?;
+        for (i, j) in self.neighbors.pairs() {
+            check(i, j, &|x| *x)?;
+        }
+        // A particle and an image: the overlap of the mirrored pair.
+        if let Some(plane) = &self.config.symmetry {
+            for m in &self.mirror.pairs {
+                check(m.i as usize, m.j as usize, &|x| plane.point(x))?;
+            }
         }
         Ok(())
     }
@@ -398,13 +414,14 @@ impl<L: ContactLaw> Simulation<L> {
             });
             grid.bin(&self.particles.position);
         }
-        if let Some(prev) = &prev {
+        let new_of_old = prev.as_ref().map(|prev| {
             let mut new_of_old = vec![u32::MAX; n_old];
             for (new, &old) in prev.iter().enumerate() {
                 new_of_old[old as usize] = new as u32;
             }
             self.wall_hist.remap(&new_of_old, self.particles.len());
-        }
+            new_of_old
+        });
         let input = BuildInput {
             particles: &self.particles,
             domain: &self.config.domain,
@@ -416,6 +433,9 @@ impl<L: ContactLaw> Simulation<L> {
             previous_index: prev.as_deref(),
         };
         self.neighbors.rebuild(&input);
+        if let Some(plane) = &self.config.symmetry {
+            self.mirror.rebuild(plane, &input, self.cell_size, new_of_old.as_deref())?;
+        }
         self.mesh_cand.rebuild(&self.particles, &self.walls, self.time, grid, &self.matrix, self.skin);
         self.plane_cand.rebuild(&self.particles, &self.walls, self.time, &self.matrix, self.skin);
         self.wall_disp_at_build = self.walls.iter().map(|w| w.motion.displacement(self.time)).collect();
@@ -461,6 +481,9 @@ impl<L: ContactLaw> Simulation<L> {
             &mut p.torque,
             &mut self.block_contacts,
         );
+        if let Some(plane) = &self.config.symmetry {
+            self.mirror.forces(&self.law, plane, &pairs, &mut p.force, &mut p.torque);
+        }
         Counters::add(t0, &mut self.counters.times.pair_loop);
         let t0 = self.counters.start();
         let t = self.time;
