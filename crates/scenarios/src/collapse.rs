@@ -15,7 +15,7 @@
 use dem_contact::{ContactLaw, Vec3};
 use dem_engine::observe::SettleDetector;
 use dem_engine::walls::TriMesh;
-use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
+use dem_engine::{Domain, SimConfig, Simulation, SymmetryPlane, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
@@ -76,6 +76,21 @@ pub struct CollapseConfig {
     /// written, so the cache keys of configs without it are unchanged).
     #[serde(default, skip_serializing_if = "is_false")]
     pub mirror_far_side: bool,
+    /// The far side (y = `box_width`) is the engine's plane of mirror
+    /// symmetry ([`dem_engine::SymmetryPlane`]): the run is the half of a
+    /// slice `2 · box_width` wide between its real side wall at y = 0 and
+    /// that wall's mirror, and the grains near the plane touch the images
+    /// of their neighbours (friction, rolling resistance, cohesion) where
+    /// `mirror_far_side`'s wall has none. Not with `periodic_width` or
+    /// `mirror_far_side`; `represented_width` then scales the side wall by
+    /// the whole width, `2 · box_width`. No preset uses it: in a symmetric
+    /// packing a grain reaches another's image only by overlapping that
+    /// grain more, so the plane acts as a frictionless (cohesive) slip
+    /// plane, and the half of the 50 mm cohesive slice read 3-4° low
+    /// (`docs/collapse-fidelity.md`). Default: false (and then not
+    /// written, so the cache keys of configs without it are unchanged).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub symmetry_plane: bool,
     /// The box, with real side walls at y = 0 and y = `box_width`, is a
     /// slice that stands for a box this wide (m): the side walls' soil-wall
     /// static and rolling friction are scaled by `box_width /
@@ -152,6 +167,13 @@ pub struct CohesiveSlice {
     pub box_width: f64,
     /// Shortest and longest flow time of the wider slice (s).
     pub flow_time: (f64, f64),
+    /// Run the wider slice as its half, `box_width / 2` wide with half the
+    /// particles, the far side a plane of symmetry
+    /// ([`CollapseConfig::symmetry_plane`]; measured 3-4° low, so not the
+    /// `quick` preset's). Default: false (and then not written, so the
+    /// cache keys of configs without it are unchanged).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub half: bool,
 }
 
 fn default_rayleigh_fraction() -> f64 {
@@ -175,6 +197,7 @@ impl CollapseConfig {
             box_height: 0.10,
             periodic_width: false,
             mirror_far_side: false,
+            symmetry_plane: false,
             represented_width: None,
             cohesive_slice: None,
             particle_radius: 2.5e-3,
@@ -201,6 +224,7 @@ impl CollapseConfig {
                     above_bond: 4.5,
                     box_width: 0.05,
                     flow_time: (0.2, 3.0),
+                    half: false,
                 }),
                 particles: 2000,
                 flow_time: (0.2, 1.0),
@@ -255,6 +279,13 @@ impl CollapseConfig {
         if self.mirror_far_side && self.periodic_width {
             return bad("mirror_far_side", "a periodic width has no side walls to mirror".into());
         }
+        if self.symmetry_plane && (self.periodic_width || self.mirror_far_side) {
+            return bad(
+                "symmetry_plane",
+                "the far side is either a plane of symmetry or periodic or a mirror wall, not two of them"
+                    .into(),
+            );
+        }
         if let Some(rw) = self.represented_width {
             if self.periodic_width || self.mirror_far_side {
                 return bad(
@@ -262,10 +293,11 @@ impl CollapseConfig {
                     "needs real side walls on both sides (not periodic_width, not mirror_far_side)".into(),
                 );
             }
-            if !(rw.is_finite() && rw >= self.box_width) {
+            let whole = self.slice_width();
+            if !(rw.is_finite() && rw >= whole) {
                 return bad(
                     "represented_width",
-                    format!("{rw} must be at least box_width ({})", self.box_width),
+                    format!("{rw} must be at least the slice's width ({whole})"),
                 );
             }
         }
@@ -318,11 +350,23 @@ impl CollapseConfig {
             return c;
         }
         let width = cs.box_width.min(rw);
-        c.particles = (c.particles as f64 * width / c.box_width).round() as usize;
-        c.box_width = width;
+        let part = if cs.half { 0.5 } else { 1.0 };
+        c.particles = (c.particles as f64 * part * width / c.box_width).round() as usize;
+        c.box_width = part * width;
+        c.symmetry_plane = cs.half;
         c.represented_width = (width < rw).then_some(rw);
         c.flow_time = cs.flow_time;
         c
+    }
+
+    /// The width of the slice the run stands for (m): `box_width`, twice
+    /// that with a [`Self::symmetry_plane`].
+    pub fn slice_width(&self) -> f64 {
+        if self.symmetry_plane {
+            2.0 * self.box_width
+        } else {
+            self.box_width
+        }
     }
 }
 
@@ -443,10 +487,11 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
         domain,
         time_step: cfg.time_step,
         rayleigh_fraction: cfg.rayleigh_fraction,
+        symmetry: cfg.symmetry_plane.then_some(SymmetryPlane { axis: 1, position: w }),
         ..SimConfig::default()
     };
     let (table, side) = match cfg.represented_width {
-        Some(rw) => (model.table_with_side_walls(w / rw)?, SCALED_SIDE),
+        Some(rw) => (model.table_with_side_walls(cfg.slice_width() / rw)?, SCALED_SIDE),
         None => (model.table()?, WALL),
     };
     let mut sim = Simulation::new(config, (model.laws, extra), table)?;
@@ -464,8 +509,10 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;
     if !cfg.periodic_width {
         sim.add_wall(Wall::plane("side-0", Vec3::zeros(), Vec3::y(), side))?;
-        let far = if cfg.mirror_far_side { MIRROR } else { side };
-        sim.add_wall(Wall::plane("side-1", Vec3::new(0.0, w, 0.0), -Vec3::y(), far))?;
+        if !cfg.symmetry_plane {
+            let far = if cfg.mirror_far_side { MIRROR } else { side };
+            sim.add_wall(Wall::plane("side-1", Vec3::new(0.0, w, 0.0), -Vec3::y(), far))?;
+        }
     }
     let lateral = match cfg.release {
         Release::Remove => sim.add_wall(Wall::plane("lateral", Vec3::new(l, 0.0, 0.0), -Vec3::x(), WALL))?,

@@ -233,6 +233,16 @@ fn a_cohesive_soil_gets_the_wider_slice() {
     let narrow_box = CollapseConfig { represented_width: Some(0.04), ..quick.clone() };
     let real = narrow_box.for_model(&m);
     assert_eq!((real.box_width, real.particles, real.represented_width), (0.04, 3200, None));
+    // The wider slice run as its half: half as wide, half the particles,
+    // the far side a plane of symmetry, the side wall scaled by 50/100.
+    let halved = CollapseConfig {
+        cohesive_slice: Some(CohesiveSlice { half: true, ..quick.cohesive_slice.unwrap() }),
+        ..quick.clone()
+    };
+    let h = halved.for_model(&m);
+    assert_eq!((h.box_width, h.particles, h.symmetry_plane), (0.025, 2000, true));
+    assert_eq!((h.slice_width(), h.represented_width, h.flow_time), (0.05, Some(0.10), (0.2, 3.0)));
+    assert!(h.validate().is_ok());
     // No rule, or a config that is not a slice: unchanged.
     let paper = CollapseConfig::preset(Fidelity::Paper);
     assert_eq!(paper.for_model(&m), paper);
@@ -262,6 +272,11 @@ fn bad_cohesive_slices_are_refused_by_name() {
                 ..quick.clone()
             },
             "cohesive_slice.flow_time",
+        ),
+        (CollapseConfig { symmetry_plane: true, mirror_far_side: true, ..quick.clone() }, "symmetry_plane"),
+        (
+            CollapseConfig { symmetry_plane: true, represented_width: Some(0.04), ..quick.clone() },
+            "represented_width",
         ),
     ];
     for (c, field) in cases {
