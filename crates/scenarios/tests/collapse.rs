@@ -113,6 +113,30 @@ fn collapse_is_deterministic_for_a_seed() {
     assert_eq!(format!("{a:?}"), format!("{b:?}"));
 }
 
+/// The test slice as the half of one twice as wide (the far side the
+/// engine's plane of symmetry) runs to a heap.
+#[test]
+fn a_slice_with_a_plane_of_symmetry_runs_to_a_heap() {
+    let mut m = SoilModel::default();
+    m.soil_soil.surface_energy = 0.0;
+    let c = CollapseConfig {
+        periodic_width: false,
+        symmetry_plane: true,
+        box_width: 0.0125,
+        particles: 188,
+        ..CollapseConfig::preset(Fidelity::Test)
+    };
+    let o = run_collapse(&m, &c, 1).unwrap();
+    // Every grain is in the box or counted as lost: the test floor ends
+    // 60 mm past the wall, and a cohesionless grain can roll off it (the
+    // periodic test slice loses 2 of 375 at this seed).
+    let (kept, lost) = (o.get("particles").unwrap(), o.get("particles_lost").unwrap());
+    assert_eq!(kept + lost, 188.0);
+    assert!(lost <= 2.0 && o.get("stands") == Some(0.0), "{lost} lost");
+    let a = o.get("angle_of_repose").unwrap();
+    assert!((10.0..40.0).contains(&a), "{a}");
+}
+
 #[test]
 fn bad_configs_name_the_field() {
     let m = SoilModel::default();
