@@ -59,18 +59,9 @@ fn system(far: Far, sort_every: u32) -> Simulation {
         p.velocity = Vec3::new(0.3 * a.sin(), 0.4 + 0.2 * a.cos(), -0.2 * (1.3 * a).sin());
         p.omega = Vec3::new(20.0 * a.cos(), -15.0 * a.sin(), 10.0 * (0.9 * a).cos());
     }
-    let images: Vec<ParticleSpec> = half
-        .iter()
-        .map(|p| ParticleSpec {
-            position: PLANE.point(&p.position),
-            velocity: PLANE.vector(&p.velocity),
-            omega: PLANE.pseudo(&p.omega),
-            ..*p
-        })
-        .collect();
     s.add_particles(&half).unwrap();
     if full {
-        s.add_particles(&images).unwrap();
+        s.add_particles(&images(&half)).unwrap();
         s.add_wall(Wall::plane("far side", Vec3::new(0.0, 0.03, 0.0), -Vec3::y(), 0)).unwrap();
     }
     if far == Far::Wall {
@@ -81,6 +72,19 @@ fn system(far: Far, sort_every: u32) -> Simulation {
     s.add_wall(Wall::plane("front", Vec3::new(0.05, 0.0, 0.0), -Vec3::x(), 0)).unwrap();
     s.add_wall(Wall::plane("near side", Vec3::new(0.0, -0.03, 0.0), Vec3::y(), 0)).unwrap();
     s
+}
+
+/// The mirror images of `grains` (the other half of the full system).
+fn images(grains: &[ParticleSpec]) -> Vec<ParticleSpec> {
+    grains
+        .iter()
+        .map(|p| ParticleSpec {
+            position: PLANE.point(&p.position),
+            velocity: PLANE.vector(&p.velocity),
+            omega: PLANE.pseudo(&p.omega),
+            ..*p
+        })
+        .collect()
 }
 
 /// Position, velocity and angular velocity of the particle with `id`.
@@ -172,16 +176,7 @@ fn pressed(far: Far) -> Simulation {
     ];
     s.add_particles(&grains).unwrap();
     if full {
-        let images: Vec<ParticleSpec> = grains
-            .iter()
-            .map(|p| ParticleSpec {
-                position: PLANE.point(&p.position),
-                velocity: PLANE.vector(&p.velocity),
-                omega: PLANE.pseudo(&p.omega),
-                ..*p
-            })
-            .collect();
-        s.add_particles(&images).unwrap();
+        s.add_particles(&images(&grains)).unwrap();
     }
     s
 }
