@@ -353,7 +353,7 @@ impl CollapseConfig {
         let part = if cs.half { 0.5 } else { 1.0 };
         c.particles = (c.particles as f64 * part * width / c.box_width).round() as usize;
         c.box_width = part * width;
-        c.symmetry_plane = cs.half;
+        c.symmetry_plane |= cs.half;
         c.represented_width = (width < rw).then_some(rw);
         c.flow_time = cs.flow_time;
         c
