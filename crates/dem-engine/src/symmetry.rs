@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::domain::Domain;
 use crate::error::EngineError;
-use crate::forces::{contact_kernel, Other, Shared};
+use crate::forces::{contact_kernel, Other, PairOut, Shared};
 use crate::neighbor::BuildInput;
 
 /// A plane of mirror symmetry normal to a coordinate axis; the particles
@@ -148,10 +148,6 @@ pub struct MirrorPairs {
     pub pairs: Vec<MirrorPair>,
 }
 
-/// What one mirror pair's evaluation adds: the force on i and the torques
-/// on i and on the image j'.
-type MirrorOut = Option<(Vec3, Vec3, Vec3)>;
-
 impl MirrorPairs {
     /// Number of listed pairs.
     pub fn len(&self) -> usize {
@@ -244,23 +240,13 @@ impl MirrorPairs {
         force: &mut [Vec3],
         torque: &mut [Vec3],
     ) {
-        let out: Vec<MirrorOut> = self
+        let out: Vec<Option<PairOut>> = self
             .pairs
             .par_iter_mut()
-            .map(|m| {
-                let (i, j) = (m.i as usize, m.j as usize);
-                let other = Other {
-                    d: s.domain.delta(&s.pos[i], &plane.point(&s.pos[j])),
-                    radius: s.radius[j],
-                    mass: s.mass[j],
-                    material: s.material[j],
-                };
-                let motion = || (plane.vector(&s.vel[j]), plane.pseudo(&s.omega[j]));
-                contact_kernel(law, s, i, other, motion, &mut m.hist).map(|o| (o.f, o.ti, o.tj))
-            })
+            .map(|m| image_contact(law, plane, s, m.i as usize, m.j as usize, &mut m.hist))
             .collect();
         for (m, o) in self.pairs.iter().zip(out) {
-            let Some((f, ti, tj)) = o else { continue };
+            let Some(PairOut { f, ti, tj }) = o else { continue };
             let (i, j) = (m.i as usize, m.j as usize);
             force[i] += f;
             torque[i] += ti;
@@ -270,6 +256,25 @@ impl MirrorPairs {
             }
         }
     }
+}
+
+/// The contact of particle i with the image of particle j: the force on
+/// i and the torques on i and on the image.
+fn image_contact<L: ContactLaw>(
+    law: &L,
+    plane: &SymmetryPlane,
+    s: &Shared<'_>,
+    i: usize,
+    j: usize,
+    hist: &mut ContactHistory,
+) -> Option<PairOut> {
+    let other = Other {
+        d: s.domain.delta(&s.pos[i], &plane.point(&s.pos[j])),
+        radius: s.radius[j],
+        mass: s.mass[j],
+        material: s.material[j],
+    };
+    contact_kernel(law, s, i, other, || (plane.vector(&s.vel[j]), plane.pseudo(&s.omega[j])), hist)
 }
 
 #[cfg(test)]
@@ -313,14 +318,7 @@ mod tests {
             dt: 1e-6,
         };
         let eval = |i: usize, j: usize, h: &mut ContactHistory| {
-            let other = Other {
-                d: s.domain.delta(&s.pos[i], &plane.point(&s.pos[j])),
-                radius: s.radius[j],
-                mass: s.mass[j],
-                material: s.material[j],
-            };
-            contact_kernel(&law, &s, i, other, || (plane.vector(&s.vel[j]), plane.pseudo(&s.omega[j])), h)
-                .expect("in contact")
+            image_contact(&law, &plane, &s, i, j, h).expect("in contact")
         };
         let mut h = ContactHistory {
             tangential: Vec3::new(1e-3, 2e-4, -5e-4),
