@@ -50,8 +50,10 @@ pub enum Fidelity {
     /// walls' friction and rolling friction times 0.25), 2 000 particles,
     /// same box length and height, flow for at most 1.0 s; for soil whose
     /// JKR pull-off exceeds 4.5 grain weights a 50 mm slice (4 000
-    /// particles, flow for at most 3.0 s; `cohesive_slice`): the default for
-    /// calibration (agreement with `paper`: `docs/collapse-fidelity.md`).
+    /// particles, flow for at most 3.0 s, settled and at rest from 1e-9 J
+    /// a particle; `cohesive_slice`):
+    /// the default for calibration (agreement with `paper`:
+    /// `docs/collapse-fidelity.md`).
     Quick,
     /// A small periodic slice for CI.
     Test,
@@ -124,7 +126,9 @@ pub struct CollapseConfig {
     pub runout_length: f64,
     /// How the lateral wall goes.
     pub release: Release,
-    /// Settle detector before and after the release.
+    /// Settle detector before and after the release (presets: the
+    /// default, 1e-10 J a particle; the `quick` wider slice its own,
+    /// [`CohesiveSlice::settle`]).
     pub settle: SettleDetector,
     /// Longest settling before the release (s).
     pub settle_max_time: f64,
@@ -174,6 +178,19 @@ pub struct CohesiveSlice {
     /// cache keys of configs without it are unchanged).
     #[serde(default, skip_serializing_if = "is_false")]
     pub half: bool,
+    /// The wider slice's settle detector, before and after the release,
+    /// instead of [`CollapseConfig::settle`]. The `quick` preset: 1e-9 J a
+    /// particle (a mean speed of about 4 mm/s). Traced on the cohesive
+    /// optimum: its packing is down in 0.11 s (1.7e-9 J at 0.15 s) and
+    /// then creeps for 0.4 s more before its mean kinetic energy reaches
+    /// the default 1e-10 J; after the release its heap keeps the shape it
+    /// had at 0.85 s to within the jitter of its measured angle (0.9°) for
+    /// another second at 2-8e-10 J. Measured to agree with `paper`
+    /// (`docs/collapse-fidelity.md`). Default: `None` (the config's own;
+    /// not written, so the cache keys of configs without it are
+    /// unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<SettleDetector>,
 }
 
 fn default_rayleigh_fraction() -> f64 {
@@ -182,6 +199,15 @@ fn default_rayleigh_fraction() -> f64 {
 
 fn is_false(b: &bool) -> bool {
     !*b
+}
+
+/// A settle detector's threshold must be a positive energy.
+fn check_settle(field: &str, d: &SettleDetector) -> Result<(), ScenarioError> {
+    let e = d.kinetic_energy_per_particle;
+    if !(e.is_finite() && e > 0.0) {
+        return bad(&format!("{field}.kinetic_energy_per_particle"), format!("{e} must be > 0 (J)"));
+    }
+    Ok(())
 }
 
 fn default_rest_angle_tolerance() -> f64 {
@@ -225,6 +251,10 @@ impl CollapseConfig {
                     box_width: 0.05,
                     flow_time: (0.2, 3.0),
                     half: false,
+                    settle: Some(SettleDetector {
+                        kinetic_energy_per_particle: 1e-9,
+                        ..SettleDetector::default()
+                    }),
                 }),
                 particles: 2000,
                 flow_time: (0.2, 1.0),
@@ -276,6 +306,7 @@ impl CollapseConfig {
         if !(self.rest_window > 0.0 && self.rest_tolerance > 0.0) {
             return bad("rest_window", "rest_window and rest_tolerance must be > 0".into());
         }
+        check_settle("settle", &self.settle)?;
         if self.mirror_far_side && self.periodic_width {
             return bad("mirror_far_side", "a periodic width has no side walls to mirror".into());
         }
@@ -317,6 +348,9 @@ impl CollapseConfig {
             if !(cs.flow_time.0 >= 0.0 && cs.flow_time.0 <= cs.flow_time.1) {
                 return bad("cohesive_slice.flow_time", "must satisfy 0 <= shortest <= longest".into());
             }
+            if let Some(d) = &cs.settle {
+                check_settle("cohesive_slice.settle", d)?;
+            }
         }
         if !(self.rest_angle_tolerance.is_finite() && self.rest_angle_tolerance > 0.0) {
             return bad("rest_angle_tolerance", format!("{} must be > 0", self.rest_angle_tolerance));
@@ -356,6 +390,7 @@ impl CollapseConfig {
         c.symmetry_plane |= cs.half;
         c.represented_width = (width < rw).then_some(rw);
         c.flow_time = cs.flow_time;
+        c.settle = cs.settle.unwrap_or(c.settle);
         c
     }
 

@@ -1,6 +1,7 @@
 //! The collapse scenario: measurement on synthetic heaps, physics trends,
 //! bad configs.
 
+use dem_engine::observe::SettleDetector;
 use scenarios::*;
 
 /// Particles filling the region under a heap with a known slope.
@@ -253,6 +254,10 @@ fn a_cohesive_soil_gets_the_wider_slice() {
     let strong = quick.for_model(&m);
     assert_eq!((strong.box_width, strong.particles, strong.flow_time), (0.05, 4000, (0.2, 3.0)));
     assert_eq!((strong.represented_width, strong.cohesive_slice), (Some(0.10), None));
+    // Its own settle detector (1e-9 J a particle); the narrow slice keeps
+    // the config's (1e-10 J).
+    assert_eq!(strong.settle.kinetic_energy_per_particle, 1e-9);
+    assert_eq!(weak.settle.kinetic_energy_per_particle, 1e-10);
     assert!(strong.validate().is_ok());
     let narrow_box = CollapseConfig { represented_width: Some(0.04), ..quick.clone() };
     let real = narrow_box.for_model(&m);
@@ -296,6 +301,23 @@ fn bad_cohesive_slices_are_refused_by_name() {
                 ..quick.clone()
             },
             "cohesive_slice.flow_time",
+        ),
+        (
+            CollapseConfig {
+                cohesive_slice: Some(CohesiveSlice {
+                    settle: Some(SettleDetector { kinetic_energy_per_particle: -1.0, ..Default::default() }),
+                    ..cs
+                }),
+                ..quick.clone()
+            },
+            "cohesive_slice.settle.kinetic_energy_per_particle",
+        ),
+        (
+            CollapseConfig {
+                settle: SettleDetector { kinetic_energy_per_particle: f64::INFINITY, ..Default::default() },
+                ..quick.clone()
+            },
+            "settle.kinetic_energy_per_particle",
         ),
         (CollapseConfig { symmetry_plane: true, mirror_far_side: true, ..quick.clone() }, "symmetry_plane"),
         (
