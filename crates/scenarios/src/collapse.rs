@@ -51,9 +51,8 @@ pub enum Fidelity {
     /// same box length and height, flow for at most 1.0 s; for soil whose
     /// JKR pull-off exceeds 4.5 grain weights a 50 mm slice (4 000
     /// particles, flow for at most 3.0 s, settled and at rest from 1e-9 J
-    /// a particle; `cohesive_slice`):
-    /// the default for calibration (agreement with `paper`:
-    /// `docs/collapse-fidelity.md`).
+    /// a particle; `cohesive_slice`): the default for calibration
+    /// (agreement with `paper`: `docs/collapse-fidelity.md`).
     Quick,
     /// A small periodic slice for CI.
     Test,
