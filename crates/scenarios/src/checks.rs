@@ -1,6 +1,7 @@
 //! Validation and set-up steps that several scenarios share.
 
 use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
+use dem_engine::observe::SettleDetector;
 use dem_engine::{ParticleSpec, Region};
 
 use crate::soil::SOIL;
@@ -38,6 +39,12 @@ pub(crate) fn integral_time(t: Option<f64>) -> Result<(), ScenarioError> {
         Some(x) => positive(&[("servo_integral_time", x)]),
         None => Ok(()),
     }
+}
+
+/// A settle detector's threshold (J a particle), under `field`, is
+/// finite and positive.
+pub(crate) fn settle_detector(field: &str, d: &SettleDetector) -> Result<(), ScenarioError> {
+    positive(&[(&format!("{field}.kinetic_energy_per_particle"), d.kinetic_energy_per_particle)])
 }
 
 /// The particle radius is positive and every named extent exceeds a

@@ -18,7 +18,7 @@ use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, SymmetryPlane, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
+use crate::checks::{bad, fill_growing, radius_and_extents, settle_detector, soil_sizes};
 use crate::observables::{Observables, Profile, Provenance};
 use crate::soil::{SoilModel, MIRROR, SCALED_SIDE, WALL};
 use crate::surface::{
@@ -200,15 +200,6 @@ fn is_false(b: &bool) -> bool {
     !*b
 }
 
-/// A settle detector's threshold must be a positive energy.
-fn check_settle(field: &str, d: &SettleDetector) -> Result<(), ScenarioError> {
-    let e = d.kinetic_energy_per_particle;
-    if !(e.is_finite() && e > 0.0) {
-        return bad(&format!("{field}.kinetic_energy_per_particle"), format!("{e} must be > 0 (J)"));
-    }
-    Ok(())
-}
-
 fn default_rest_angle_tolerance() -> f64 {
     0.2
 }
@@ -305,7 +296,7 @@ impl CollapseConfig {
         if !(self.rest_window > 0.0 && self.rest_tolerance > 0.0) {
             return bad("rest_window", "rest_window and rest_tolerance must be > 0".into());
         }
-        check_settle("settle", &self.settle)?;
+        settle_detector("settle", &self.settle)?;
         if self.mirror_far_side && self.periodic_width {
             return bad("mirror_far_side", "a periodic width has no side walls to mirror".into());
         }
@@ -348,7 +339,7 @@ impl CollapseConfig {
                 return bad("cohesive_slice.flow_time", "must satisfy 0 <= shortest <= longest".into());
             }
             if let Some(d) = &cs.settle {
-                check_settle("cohesive_slice.settle", d)?;
+                settle_detector("cohesive_slice.settle", d)?;
             }
         }
         if !(self.rest_angle_tolerance.is_finite() && self.rest_angle_tolerance > 0.0) {
