@@ -182,9 +182,10 @@ pub struct CohesiveSlice {
     /// particle (a mean speed of about 4 mm/s). Traced on the cohesive
     /// optimum: its packing is down in 0.11 s (1.7e-9 J at 0.15 s) and
     /// then creeps for 0.4 s more before its mean kinetic energy reaches
-    /// the default 1e-10 J; after the release its heap keeps the shape it
-    /// had at 0.85 s to within the jitter of its measured angle (0.9°) for
-    /// another second at 2-8e-10 J. Measured to agree with `paper`
+    /// the default 1e-10 J; after the release its heap has its shape at
+    /// about 0.85 s (27.22°) and then jitters for another second at
+    /// 2-8e-10 J, its measured angle wandering over 27.2-28.8° without a
+    /// trend before the default threshold ends it (27.26°). Measured to agree with `paper`
     /// (`docs/collapse-fidelity.md`). Default: `None` (the config's own;
     /// not written, so the cache keys of configs without it are
     /// unchanged).
