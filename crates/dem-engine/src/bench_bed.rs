@@ -81,7 +81,9 @@ pub fn build_bed(n: usize, model: BedModel) -> Result<Simulation<HertzMindlinJkr
         jitter: [0.0005, 0.0005, 0.0],
         seed: 4928459,
     };
-    sim.add_particles(&lattice.generate())?;
+    // One at a time: a list of all the particles, freed here, would raise
+    // glibc's mmap threshold to its size (`Simulation::extend_particles`).
+    sim.extend_particles(lattice.sites())?;
     sim.add_wall(Wall::plane("x-min", Vec3::zeros(), Vec3::x(), 0))?;
     sim.add_wall(Wall::plane("x-max", Vec3::new(l, 0.0, 0.0), -Vec3::x(), 0))?;
     sim.add_wall(Wall::plane("y-min", Vec3::zeros(), Vec3::y(), 0))?;

@@ -90,23 +90,37 @@ impl Grid {
 
     /// Bins the positions (a counting sort, stable in particle index).
     pub fn bin(&mut self, positions: &[Vec3]) {
+        // No scratch: each particle's cell is computed twice (counting, then
+        // placing) rather than kept in a list that would be freed here, and
+        // the placing pass runs backwards through `cell_start` so that no
+        // copy of it is needed either (large blocks freed at each rebuild
+        // raise glibc's mmap threshold: `docs/benchmarks.md`, session 20).
         let n_cells = self.len();
-        let cells: Vec<u32> = positions.iter().map(|x| self.linear(self.coords(x)) as u32).collect();
-        self.cell_start.clear();
-        self.cell_start.resize(n_cells + 1, 0);
-        for &c in &cells {
-            self.cell_start[c as usize + 1] += 1;
+        let mut start = std::mem::take(&mut self.cell_start);
+        let mut sorted = std::mem::take(&mut self.sorted);
+        let cell = |x: &Vec3| self.linear(self.coords(x));
+        start.clear();
+        start.resize(n_cells + 1, 0);
+        for x in positions {
+            start[cell(x) + 1] += 1;
         }
         for c in 0..n_cells {
-            self.cell_start[c + 1] += self.cell_start[c];
+            start[c + 1] += start[c];
         }
-        let mut fill: Vec<u32> = self.cell_start[..n_cells].to_vec();
-        self.sorted.clear();
-        self.sorted.resize(positions.len(), 0);
-        for (i, &c) in cells.iter().enumerate() {
-            self.sorted[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
+        // Now start[c + 1] is where cell c ends; filling each cell from its
+        // end, the particles in descending index, leaves it holding where
+        // cell c begins and each cell in ascending index (stable).
+        sorted.clear();
+        sorted.resize(positions.len(), 0);
+        for (i, x) in positions.iter().enumerate().rev() {
+            let c = cell(x);
+            start[c + 1] -= 1;
+            sorted[start[c + 1] as usize] = i as u32;
         }
+        start.copy_within(1.., 0);
+        start[n_cells] = positions.len() as u32;
+        self.cell_start = start;
+        self.sorted = sorted;
     }
 
     /// Calls `f(cell)` for the cell at `c` and its neighbours (up to 27,

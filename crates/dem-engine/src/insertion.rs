@@ -130,28 +130,58 @@ pub struct Lattice {
 impl Lattice {
     /// The particles, x fastest, then y, then z.
     pub fn generate(&self) -> Vec<ParticleSpec> {
-        let mut rng = Rng::new(self.seed);
-        let mut out = Vec::with_capacity(self.counts.iter().product());
-        for k in 0..self.counts[2] {
-            for j in 0..self.counts[1] {
-                for i in 0..self.counts[0] {
-                    let mut x = Vec3::new(
-                        self.origin[0] + i as f64 * self.spacing,
-                        self.origin[1] + j as f64 * self.spacing,
-                        self.origin[2] + k as f64 * self.spacing,
-                    );
-                    for a in 0..3 {
-                        if self.jitter[a] > 0.0 {
-                            x[a] += rng.range(-self.jitter[a], self.jitter[a]);
-                        }
-                    }
-                    out.push(ParticleSpec::at_rest(x, self.radius, self.material));
-                }
-            }
-        }
-        out
+        self.sites().collect()
+    }
+
+    /// The same particles as [`Lattice::generate`], in the same order and
+    /// with the same displacements, one at a time: with
+    /// [`Simulation::extend_particles`](crate::Simulation::extend_particles)
+    /// a large lattice goes into the engine without a temporary list of
+    /// all its particles (88 bytes each).
+    pub fn sites(&self) -> LatticeSites<'_> {
+        LatticeSites { lattice: self, rng: Rng::new(self.seed), next: 0 }
     }
 }
+
+/// The iterator of [`Lattice::sites`].
+#[derive(Debug, Clone)]
+pub struct LatticeSites<'a> {
+    lattice: &'a Lattice,
+    rng: Rng,
+    next: usize,
+}
+
+impl Iterator for LatticeSites<'_> {
+    type Item = ParticleSpec;
+
+    fn next(&mut self) -> Option<ParticleSpec> {
+        let l = self.lattice;
+        let [nx, ny, nz] = l.counts;
+        if self.next >= nx * ny * nz {
+            return None;
+        }
+        let (i, j, k) = (self.next % nx, self.next / nx % ny, self.next / (nx * ny));
+        self.next += 1;
+        let mut x = Vec3::new(
+            l.origin[0] + i as f64 * l.spacing,
+            l.origin[1] + j as f64 * l.spacing,
+            l.origin[2] + k as f64 * l.spacing,
+        );
+        for a in 0..3 {
+            if l.jitter[a] > 0.0 {
+                x[a] += self.rng.range(-l.jitter[a], l.jitter[a]);
+            }
+        }
+        Some(ParticleSpec::at_rest(x, l.radius, l.material))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = self.lattice.counts.iter().product::<usize>().saturating_sub(self.next);
+        (left, Some(left))
+    }
+}
+
+impl ExactSizeIterator for LatticeSites<'_> {}
 
 /// How many particles a [`RandomFill`] inserts.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -37,6 +37,8 @@
 //! stored one, and a rounded denominator would bias that ratio the same way
 //! at every step.
 
+use std::cell::RefCell;
+
 use dem_contact::{ContactHistory, HistoryNeeds, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -254,6 +256,18 @@ impl BlockRows {
     }
 }
 
+thread_local! {
+    /// Each thread's scratch for building one block's rows (the candidate
+    /// partners of one particle and the block's new rows), kept for the
+    /// thread's life and never freed. Made and freed at each build (as
+    /// rayon's `map_init` would), a block-sized scratch is a freed mmapped
+    /// block, which raises glibc's mmap threshold above the blocks' own
+    /// size; the blocks then come from heaps that keep what they free and
+    /// the process's peak RSS grows by a fifth (`docs/benchmarks.md`,
+    /// session 20). The price is one block's rows a thread.
+    static BUILD_SCRATCH: RefCell<(Vec<u32>, BlockRows)> = RefCell::new((Vec::with_capacity(32), BlockRows::default()));
+}
+
 /// A pair outside the block window, evaluated serially.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FarPair {
@@ -322,8 +336,9 @@ pub(crate) struct BuildInput<'a> {
     pub skin: f64,
     pub min_block: usize,
     pub needs: HistoryNeeds,
-    /// New index → previous index, when particles were re-sorted or removed.
-    pub previous_index: Option<&'a [u32]>,
+    /// Previous index → new index (`u32::MAX` for a removed particle),
+    /// when particles were re-sorted or removed.
+    pub new_of_old: Option<&'a [u32]>,
 }
 
 /// Sorted partners j > i of particle i within the list cut-off.
@@ -394,7 +409,7 @@ impl NeighborList {
     /// Builds a new list, carrying over states from `self`.
     pub(crate) fn rebuild(&mut self, inp: &BuildInput<'_>) {
         let n = inp.particles.len();
-        let in_place = inp.previous_index.is_none()
+        let in_place = inp.new_of_old.is_none()
             && self.particles == n
             && self.block > 0
             && self.reach > 0
@@ -427,9 +442,8 @@ impl NeighborList {
             .blocks
             .par_iter_mut()
             .enumerate()
-            .map_init(
-                || (Vec::with_capacity(32), BlockRows::default()),
-                |(cand, scratch), (k, blk)| {
+            .map(|(k, blk)| {
+                BUILD_SCRATCH.with_borrow_mut(|(cand, scratch)| {
                     let mut far = Vec::new();
                     let rows = ((k + 1) * b).min(n) - k * b;
                     scratch.clear();
@@ -449,8 +463,8 @@ impl NeighborList {
                     }
                     blk.assign(scratch);
                     far
-                },
-            )
+                })
+            })
             .collect();
         let old_far = std::mem::take(&mut self.far);
         let find_far = |i: u32, j: u32| -> ContactHistory {
@@ -502,21 +516,15 @@ impl NeighborList {
         let (block, reach) = split_cover(cover, n, min_block);
 
         // 2. The old list's live states, keyed by new indices and bucketed
-        //    by the new lower index; each old block is freed once read, so
-        //    the old list and the new one never coexist.
+        //    by the new lower index. Each old block is emptied once read and
+        //    its buffers hold a new block's rows in step 3: no block is
+        //    freed (see `BUILD_SCRATCH`), and the carried states are only
+        //    the live contacts, a fraction of the pairs.
         let bucket = min_block.min(block);
         let mut buckets: Vec<Carried> = (0..n.div_ceil(bucket)).map(|_| Carried::default()).collect();
         let old = std::mem::take(self);
-        let new_of_old: Option<Vec<u32>> = inp.previous_index.map(|prev| {
-            let n_old = prev.iter().map(|&o| o as usize + 1).max().unwrap_or(0).max(old.particles);
-            let mut m = vec![u32::MAX; n_old];
-            for (new, &o) in prev.iter().enumerate() {
-                m[o as usize] = new as u32;
-            }
-            m
-        });
         let map = |o: usize| -> Option<u32> {
-            match &new_of_old {
+            match inp.new_of_old {
                 Some(m) => m.get(o).copied().filter(|&x| x != u32::MAX),
                 None => (o < n).then_some(o as u32),
             }
@@ -528,7 +536,8 @@ impl NeighborList {
             }
         };
         let old_block = old.block;
-        for (k, blk) in old.blocks.into_iter().enumerate() {
+        let mut blocks = old.blocks;
+        for (k, blk) in blocks.iter_mut().enumerate() {
             for r in 0..blk.start.len().saturating_sub(1) {
                 for e in blk.start[r] as usize..blk.start[r + 1] as usize {
                     let h = blk.history(e);
@@ -538,28 +547,29 @@ impl NeighborList {
                     }
                 }
             }
+            blk.clear();
         }
         for f in old.far {
             if !f.hist.is_clear() {
                 carry(f.i as usize, f.j as usize, f.hist);
             }
         }
-        drop(new_of_old);
         buckets.par_iter_mut().for_each(Carried::sort);
 
-        // 3. New rows, each block consuming its buckets.
+        // 3. New rows, each block consuming its buckets, into the old
+        //    blocks' buffers (fresh ones only when there are more blocks).
         let per = block / bucket;
-        let built: Vec<(BlockRows, Vec<FarPair>)> = buckets
+        blocks.resize_with(buckets.len().div_ceil(per), BlockRows::default);
+        let far_new: Vec<Vec<FarPair>> = buckets
             .par_chunks_mut(per)
+            .zip(blocks.par_iter_mut())
             .enumerate()
-            .map_init(
-                || (Vec::with_capacity(32), BlockRows::default()),
-                |(cand, scratch), (k, mine)| {
+            .map(|(k, (mine, exact))| {
+                BUILD_SCRATCH.with_borrow_mut(|(cand, new)| {
                     let mine: Vec<Carried> = mine.iter_mut().map(std::mem::take).collect();
                     let mut far = Vec::new();
                     let rows = ((k + 1) * block).min(n) - k * block;
-                    scratch.clear();
-                    let new = scratch;
+                    new.clear();
                     new.start.push(0);
                     for r in 0..rows {
                         let i = k * block + r;
@@ -576,18 +586,12 @@ impl NeighborList {
                         new.start.push(new.offset.len() as u32);
                     }
                     drop(mine);
-                    let mut exact = BlockRows::default();
                     exact.assign(new);
-                    (exact, far)
-                },
-            )
+                    far
+                })
+            })
             .collect();
-        let mut blocks = Vec::with_capacity(built.len());
-        let mut far = Vec::new();
-        for (blk, f) in built {
-            blocks.push(blk);
-            far.extend(f);
-        }
+        let far: Vec<FarPair> = far_new.into_iter().flatten().collect();
         let far_after_full = far.len();
         *self = NeighborList {
             blocks,

@@ -81,6 +81,19 @@ impl Particles {
         self.id.reserve_exact(n);
     }
 
+    /// Drops every particle from index `len` on (a batch that failed).
+    pub(crate) fn truncate(&mut self, len: usize) {
+        self.position.truncate(len);
+        self.velocity.truncate(len);
+        self.omega.truncate(len);
+        self.force.truncate(len);
+        self.torque.truncate(len);
+        self.radius.truncate(len);
+        self.mass.truncate(len);
+        self.material.truncate(len);
+        self.id.truncate(len);
+    }
+
     pub(crate) fn push(&mut self, p: &ParticleSpec, mass: f64, id: u64) {
         self.position.push(p.position);
         self.velocity.push(p.velocity);

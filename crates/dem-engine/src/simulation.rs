@@ -1,5 +1,7 @@
 //! The simulation: particles, walls and a contact law, stepped in time.
 
+use std::ops::Range;
+
 use dem_contact::{rayleigh_time_step, ContactLaw, HertzMindlinJkr, PairCoefficients, Vec3};
 use rayon::prelude::*;
 
@@ -65,6 +67,9 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     /// parallel schedule's estimate of each block's work (not state: a
     /// restored run starts from zeros and computes the same bits).
     pub(crate) block_contacts: Vec<u32>,
+    /// Old index → new index at the last re-sort or removal (`u32::MAX`
+    /// for a removed particle); a buffer kept between rebuilds, not state.
+    pub(crate) new_of_old: Vec<u32>,
     pub(crate) rebuilds: u64,
     pub(crate) removed: u64,
     pub(crate) prepared: bool,
@@ -114,6 +119,7 @@ impl<L: ContactLaw> Simulation<L> {
             wall_disp_at_build: Vec::new(),
             wall_loads: Vec::new(),
             block_contacts: Vec::new(),
+            new_of_old: Vec::new(),
             rebuilds: 0,
             removed: 0,
             prepared: false,
@@ -129,30 +135,59 @@ impl<L: ContactLaw> Simulation<L> {
     }
 
     /// Adds particles; returns their ids. Mass comes from the material's density.
+    /// On a bad particle nothing is added and the error names its index.
     pub fn add_particles(&mut self, specs: &[ParticleSpec]) -> Result<Vec<u64>, EngineError> {
-        let mut ids = Vec::with_capacity(specs.len());
-        self.particles.reserve_exact(specs.len());
-        for (k, p) in specs.iter().enumerate() {
-            let m = self.table.materials.get(p.material as usize).ok_or_else(|| {
-                EngineError::config(format!("particles[{k}].material"), format!("no material {}", p.material))
-            })?;
-            if !(p.radius.is_finite() && p.radius > 0.0) {
-                return Err(EngineError::config(format!("particles[{k}].radius"), "must be > 0"));
+        Ok(self.extend_particles(specs.iter().copied())?.collect())
+    }
+
+    /// Adds particles one at a time from an iterator (for example
+    /// [`Lattice::sites`](crate::insertion::Lattice::sites)); returns their
+    /// ids, which are consecutive. Mass comes from the material's density.
+    /// On a bad particle nothing is added and the error names its index.
+    ///
+    /// Unlike [`Simulation::add_particles`] it needs no list of all the
+    /// particles and makes none of their ids, so adding a large bed frees
+    /// no large temporary block (glibc's allocator raises the size above
+    /// which it maps blocks to the largest mapped block freed, after which
+    /// the engine's arrays come from heaps that keep what they free:
+    /// `docs/benchmarks.md`, session 20).
+    pub fn extend_particles<I>(&mut self, specs: I) -> Result<Range<u64>, EngineError>
+    where
+        I: IntoIterator<Item = ParticleSpec>,
+    {
+        let specs = specs.into_iter();
+        let (len0, id0) = (self.particles.len(), self.next_id);
+        self.particles.reserve_exact(specs.size_hint().0);
+        for (k, p) in specs.enumerate() {
+            if let Err(e) = self.push_particle(k, &p) {
+                self.particles.truncate(len0);
+                self.next_id = id0;
+                return Err(e);
             }
-            let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
-            if !(finite(&p.position) && finite(&p.velocity) && finite(&p.omega)) {
-                return Err(EngineError::config(
-                    format!("particles[{k}]"),
-                    "position and velocities must be finite",
-                ));
-            }
-            let mass = 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3) * m.density;
-            self.particles.push(p, mass, self.next_id);
-            ids.push(self.next_id);
-            self.next_id += 1;
         }
         self.prepared = false;
-        Ok(ids)
+        Ok(id0..self.next_id)
+    }
+
+    /// Checks and appends the `k`-th particle of a batch.
+    fn push_particle(&mut self, k: usize, p: &ParticleSpec) -> Result<(), EngineError> {
+        let m = self.table.materials.get(p.material as usize).ok_or_else(|| {
+            EngineError::config(format!("particles[{k}].material"), format!("no material {}", p.material))
+        })?;
+        if !(p.radius.is_finite() && p.radius > 0.0) {
+            return Err(EngineError::config(format!("particles[{k}].radius"), "must be > 0"));
+        }
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        if !(finite(&p.position) && finite(&p.velocity) && finite(&p.omega)) {
+            return Err(EngineError::config(
+                format!("particles[{k}]"),
+                "position and velocities must be finite",
+            ));
+        }
+        let mass = 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3) * m.density;
+        self.particles.push(p, mass, self.next_id);
+        self.next_id += 1;
+        Ok(())
     }
 
     /// Adds a wall; returns its index.
@@ -391,12 +426,16 @@ impl<L: ContactLaw> Simulation<L> {
     /// particles that left.
     fn rebuild(&mut self, force_sort: bool, removed: Option<Vec<bool>>) -> Result<(), EngineError> {
         let n_old = self.particles.len();
-        // previous_index maps new → old through removal and sorting.
-        let mut prev: Option<Vec<u32>> = None;
+        // The map old → new index through removal and sorting lives in a
+        // buffer kept between rebuilds: a list of 4 bytes a particle freed
+        // at each re-sort raises glibc's mmap threshold above the engine's
+        // large arrays, which then come from heaps that keep what they free
+        // (`docs/benchmarks.md`, session 20). Removal, rare, may allocate.
+        let mut new_of_old = std::mem::take(&mut self.new_of_old);
+        let mut kept: Option<Vec<u32>> = None;
         if let Some(keep) = removed {
-            let kept: Vec<u32> = (0..n_old as u32).filter(|&i| keep[i as usize]).collect();
+            kept = Some((0..n_old as u32).filter(|&i| keep[i as usize]).collect());
             self.particles.retain(&keep);
-            prev = Some(kept);
         }
         let grid = self.grid.as_mut().expect("prepared");
         grid.bin(&self.particles.position);
@@ -406,22 +445,26 @@ impl<L: ContactLaw> Simulation<L> {
             || (self.config.sort_every > 0 && self.rebuilds % self.config.sort_every as u64 == 0)
             || self.neighbors.locality_decayed();
         if sort {
-            let order = grid.sorted.clone();
-            self.particles.permute(&order);
-            prev = Some(match prev {
-                Some(p) => order.iter().map(|&k| p[k as usize]).collect(),
-                None => order,
-            });
-            grid.bin(&self.particles.position);
+            self.particles.permute(&grid.sorted);
         }
-        let new_of_old = prev.as_ref().map(|prev| {
-            let mut new_of_old = vec![u32::MAX; n_old];
-            for (new, &old) in prev.iter().enumerate() {
-                new_of_old[old as usize] = new as u32;
+        let mapped = sort || kept.is_some();
+        if mapped {
+            new_of_old.clear();
+            new_of_old.resize(n_old, u32::MAX);
+            // New index k holds what was index `sorted[k]` after removal,
+            // which was old index `kept[sorted[k]]`.
+            let before_sort = |k: usize| if sort { grid.sorted[k] as usize } else { k };
+            for k in 0..self.particles.len() {
+                let r = before_sort(k);
+                let old = kept.as_ref().map_or(r, |kept| kept[r] as usize);
+                new_of_old[old] = k as u32;
             }
             self.wall_hist.remap(&new_of_old, self.particles.len());
-            new_of_old
-        });
+        }
+        drop(kept);
+        if sort {
+            grid.bin(&self.particles.position);
+        }
         let input = BuildInput {
             particles: &self.particles,
             domain: &self.config.domain,
@@ -430,15 +473,16 @@ impl<L: ContactLaw> Simulation<L> {
             skin: self.skin,
             min_block: self.config.min_block,
             needs: self.law.history_needs(),
-            previous_index: prev.as_deref(),
+            new_of_old: mapped.then_some(&new_of_old[..]),
         };
         self.neighbors.rebuild(&input);
         if let Some(plane) = &self.config.symmetry {
-            self.mirror.rebuild(plane, &input, self.cell_size, new_of_old.as_deref())?;
+            self.mirror.rebuild(plane, &input, self.cell_size, input.new_of_old)?;
         }
         self.mesh_cand.rebuild(&self.particles, &self.walls, self.time, grid, &self.matrix, self.skin);
         self.plane_cand.rebuild(&self.particles, &self.walls, self.time, &self.matrix, self.skin);
         self.wall_disp_at_build = self.walls.iter().map(|w| w.motion.displacement(self.time)).collect();
+        self.new_of_old = new_of_old;
         self.rebuilds += 1;
         Ok(())
     }

@@ -321,3 +321,52 @@ fn lateral_wall_removal_releases_the_particles() {
     assert_eq!(s.removed_count(), 1);
     assert!(s.particles().is_empty());
 }
+
+#[test]
+fn a_bad_particle_in_a_batch_adds_none_of_it() {
+    let mut s = base(boxed());
+    let first = s.add_particles(&[ParticleSpec::at_rest(Vec3::new(0.01, 0.01, 0.01), 0.002, 0)]).unwrap();
+    assert_eq!(first, vec![0]);
+    let lattice = dem_engine::insertion::Lattice {
+        origin: [0.005, 0.005, 0.02],
+        spacing: 0.006,
+        counts: [3, 3, 2],
+        radius: 0.002,
+        material: 0,
+        jitter: [0.0005, 0.0005, 0.0],
+        seed: 3,
+    };
+    // The 8th particle of the batch is bad: nothing of the batch stays.
+    let bad = lattice.sites().enumerate().map(|(k, mut p)| {
+        if k == 7 {
+            p.radius = -1.0;
+        }
+        p
+    });
+    let e = s.extend_particles(bad).unwrap_err();
+    assert!(e.to_string().starts_with("particles[7].radius"), "{e}");
+    assert_eq!(s.particles().len(), 1);
+    let e = s
+        .add_particles(&[
+            ParticleSpec::at_rest(Vec3::new(0.02, 0.02, 0.02), 0.002, 0),
+            ParticleSpec::at_rest(Vec3::new(0.03, 0.02, 0.02), 0.002, 9),
+        ])
+        .unwrap_err();
+    assert!(e.to_string().starts_with("particles[1].material"), "{e}");
+    assert_eq!(s.particles().len(), 1);
+    // A good batch gets the ids after the first particle's, consecutive,
+    // and the lattice's sites in its documented order.
+    let ids = s.extend_particles(lattice.sites()).unwrap();
+    assert_eq!(ids, 1..19);
+    let p = s.particles();
+    assert_eq!(p.id[1..], (1..19).collect::<Vec<u64>>()[..]);
+    for (k, x) in p.position[1..].iter().enumerate() {
+        let site = [k % 3, k / 3 % 3, k / 9];
+        for a in 0..3 {
+            let centre = lattice.origin[a] + site[a] as f64 * lattice.spacing;
+            assert!((x[a] - centre).abs() <= lattice.jitter[a], "particle {k} axis {a}: {x:?}");
+        }
+    }
+    assert_eq!(lattice.sites().len(), 18);
+    assert_eq!(lattice.generate(), lattice.sites().collect::<Vec<_>>());
+}

@@ -137,3 +137,36 @@ fn a_plane_driven_by_its_motion_pushes_a_sphere_it_started_far_from() {
     assert!(touched);
     assert!(s.particles().velocity[0].x > 0.9, "{}", s.particles().velocity[0].x);
 }
+
+/// The grid's counting sort against a plain stable sort by cell number,
+/// with particles outside the domain (clamped into the edge cells) and
+/// empty cells.
+#[test]
+fn binning_matches_a_stable_sort_by_cell() {
+    let domain = Domain { min: [0.0, 0.0, 0.0], max: [0.05, 0.03, 0.06], periodic: [false, true, false] };
+    let mut grid = Grid::new(&domain, 0.007).unwrap();
+    let mut rng = Rng::new(5);
+    let positions: Vec<Vec3> = (0..3000)
+        .map(|_| Vec3::new(rng.range(-0.01, 0.06), rng.range(0.0, 0.03), rng.range(0.0, 0.02)))
+        .collect();
+    let layout = grid.clone();
+    let cell_of = |x: &Vec3| layout.linear(layout.coords(x));
+    grid.bin(&positions);
+    let mut expect: Vec<u32> = (0..positions.len() as u32).collect();
+    expect.sort_by_key(|&i| cell_of(&positions[i as usize]));
+    assert_eq!(grid.sorted, expect);
+    assert_eq!(grid.cell_start.len(), grid.len() + 1);
+    let mut empty = 0;
+    for c in 0..grid.len() {
+        let members = grid.cell(c);
+        assert!(members.iter().all(|&i| cell_of(&positions[i as usize]) == c), "cell {c}");
+        empty += members.is_empty() as usize;
+    }
+    assert!(empty > 0, "the test wants empty cells (z above 0.02 m)");
+    // Binning again (fewer particles) reuses the arrays and gives the same.
+    grid.bin(&positions[..100]);
+    let mut expect: Vec<u32> = (0..100).collect();
+    expect.sort_by_key(|&i| cell_of(&positions[i as usize]));
+    assert_eq!(grid.sorted, expect);
+    assert_eq!(*grid.cell_start.last().unwrap(), 100);
+}
