@@ -31,8 +31,11 @@ use crate::parameter::Parameter;
 /// 1.0 s (was 0.3 s) and switch a sample's cohesion on once it is
 /// consolidated. r14: the pair loop splits a system of fewer than 16
 /// blocks into blocks of half or a quarter the size, each reaching two or
-/// four blocks on (the same forces summed in another order).
-pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r14");
+/// four blocks on (the same forces summed in another order). r15: a
+/// re-sort orders the particles along the axis they span the most cells
+/// of, when that is 1.25 times the default's (`Grid::adapt_order`; a
+/// collapsed heap: the same forces summed in another order).
+pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r15");
 
 /// The scenario of a run, with its full config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

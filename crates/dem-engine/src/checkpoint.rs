@@ -59,6 +59,10 @@ struct State {
     skin: f64,
     gap_radius: f64,
     cell_size: f64,
+    /// The grid's axis order ([`Grid::adapt_order`]); absent from
+    /// checkpoints written before it adapted: the default order.
+    #[serde(default)]
+    grid_order: Option<[usize; 3]>,
 }
 
 impl<L: ContactLaw> Simulation<L> {
@@ -91,6 +95,7 @@ impl<L: ContactLaw> Simulation<L> {
             skin: self.skin,
             gap_radius: self.gap_radius,
             cell_size: self.cell_size,
+            grid_order: self.grid.as_ref().map(|g| g.order),
         };
         let name = path.display().to_string();
         let text = serde_json::to_vec(&state)
@@ -121,7 +126,16 @@ impl<L: ContactLaw> Simulation<L> {
         }
         let mut sim = Simulation::new(s.config, law, s.table)?;
         sim.matrix.set_gaps(&sim.law, s.gap_radius);
-        sim.grid = Some(Grid::new(&sim.config.domain, s.cell_size)?);
+        let mut grid = Grid::new(&sim.config.domain, s.cell_size)?;
+        if let Some(order) = s.grid_order {
+            let mut sorted = order;
+            sorted.sort_unstable();
+            if sorted != [0, 1, 2] {
+                return Err(bad(format!("grid_order {order:?} is not an order of the axes 0, 1, 2")));
+            }
+            grid.order = order;
+        }
+        sim.grid = Some(grid);
         sim.particles = s.particles;
         sim.walls = s.walls;
         sim.time = s.time;

@@ -5,6 +5,12 @@ use dem_contact::Vec3;
 use crate::domain::Domain;
 use crate::error::EngineError;
 
+/// How much longer (in cells spanned by the particles) an axis must be
+/// than the default slowest one for [`Grid::adapt_order`] to make it the
+/// slowest: 1.25. Within that the default stays, so a bed about as deep
+/// as it is wide keeps its order.
+pub const ADAPT_RATIO: f64 = 1.25;
+
 /// Particles binned into cubic-ish cells at least `cell_size` wide.
 ///
 /// Cells are numbered with the periodic axes varying fastest and the
@@ -17,8 +23,12 @@ pub struct Grid {
     pub dims: [usize; 3],
     /// Cell widths per axis (m).
     pub width: [f64; 3],
-    /// Axes from slowest to fastest varying in the cell number.
+    /// Axes from slowest to fastest varying in the cell number: periodic
+    /// axes fastest, then by cells per axis, unless
+    /// [`Grid::adapt_order`] chose otherwise at the last re-sort.
     pub order: [usize; 3],
+    /// The order from the cells per axis alone ([`Grid::new`]'s).
+    default_order: [usize; 3],
     /// `cell_start[c]..cell_start[c+1]` indexes `sorted` for cell c.
     pub cell_start: Vec<u32>,
     /// Particle indices sorted by cell.
@@ -53,11 +63,61 @@ impl Grid {
             dims,
             width,
             order,
+            default_order: order,
             cell_start: vec![],
             sorted: vec![],
             origin: domain.min,
             periodic: domain.periodic,
         })
+    }
+
+    /// Chooses the order of the axes for a re-sort from where the
+    /// particles are, so that pairs stay close in index: a pair's index
+    /// span is about the particles of one layer of cells across the
+    /// slowest axis, so that axis should be the one the particles span
+    /// the most cells of. The default order (by the domain's cells per
+    /// axis) stays unless a non-periodic axis spans at least
+    /// [`ADAPT_RATIO`] times the cells the particles span along the
+    /// default's slowest axis; that axis then varies slowest, the other
+    /// two by the same rule (periodic fastest). Depends on the positions
+    /// only (not on the order before), so a restored run chooses as the
+    /// uninterrupted one. On a collapsed heap in the 50 mm slice (4 000
+    /// particles, 0.25 m long and 0.1 m high in a domain 0.29 m high), the
+    /// default (height slowest) gave pair spans of 2 048 indices and a pair
+    /// loop two threads ran 1.55 times as fast as one; along the length,
+    /// half that (`docs/benchmarks.md`, session 20).
+    pub fn adapt_order(&mut self, positions: &[Vec3]) {
+        self.order = self.default_order;
+        if positions.is_empty() {
+            return;
+        }
+        let mut lo = [usize::MAX; 3];
+        let mut hi = [0usize; 3];
+        for x in positions {
+            let c = self.coords(x);
+            for k in 0..3 {
+                lo[k] = lo[k].min(c[k]);
+                hi[k] = hi[k].max(c[k]);
+            }
+        }
+        let spans: [usize; 3] = std::array::from_fn(|k| hi[k] - lo[k] + 1);
+        let slow = self.default_order[0];
+        let best = (0..3).filter(|&k| !self.periodic[k]).max_by_key(|&k| (spans[k], std::cmp::Reverse(k)));
+        if let Some(best) = best {
+            if best != slow && spans[best] as f64 >= ADAPT_RATIO * spans[slow] as f64 {
+                let mut order = [0usize, 1, 2];
+                order.sort_by_key(|&k| {
+                    (
+                        k != best,
+                        self.periodic[k],
+                        std::cmp::Reverse(spans[k]),
+                        std::cmp::Reverse(self.dims[k]),
+                        k,
+                    )
+                });
+                self.order = order;
+            }
+        }
     }
 
     /// Number of cells.

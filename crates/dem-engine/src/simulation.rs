@@ -328,6 +328,11 @@ impl<L: ContactLaw> Simulation<L> {
         self.removed
     }
 
+    /// The broad phase's grid (none before the first step).
+    pub fn grid(&self) -> Option<&Grid> {
+        self.grid.as_ref()
+    }
+
     /// The neighbour list (for observers).
     pub fn neighbors(&self) -> &NeighborList {
         &self.neighbors
@@ -438,12 +443,15 @@ impl<L: ContactLaw> Simulation<L> {
             self.particles.retain(&keep);
         }
         let grid = self.grid.as_mut().expect("prepared");
-        grid.bin(&self.particles.position);
         // Re-sort when asked, at the configured interval, or when locality
         // has decayed (far pairs, which the serial loop evaluates, grew).
         let sort = force_sort
             || (self.config.sort_every > 0 && self.rebuilds % self.config.sort_every as u64 == 0)
             || self.neighbors.locality_decayed();
+        if sort {
+            grid.adapt_order(&self.particles.position);
+        }
+        grid.bin(&self.particles.position);
         if sort {
             self.particles.permute(&grid.sorted);
         }

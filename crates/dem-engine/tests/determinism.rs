@@ -116,6 +116,81 @@ fn checkpoint_restart_equals_an_uninterrupted_run() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A low layer spread along x in a domain tallest in z, with a moving
+/// mesh: its re-sorts order the particles along x (`Grid::adapt_order`),
+/// and a run restored from a checkpoint keeps that order and equals the
+/// uninterrupted one, on one thread and on two.
+#[test]
+fn an_adapted_axis_order_survives_a_checkpoint() {
+    let make = || {
+        let config = SimConfig {
+            domain: Domain { min: [0.0, 0.0, 0.0], max: [0.16, 0.03, 0.25], periodic: [false, true, false] },
+            min_block: 32,
+            sort_every: 4,
+            ..SimConfig::default()
+        };
+        let c = PairCoefficients {
+            restitution: 0.3,
+            static_friction: 0.4,
+            rolling_friction: 0.1,
+            surface_energy: 1.0,
+        };
+        let mut s = Simulation::new(
+            config,
+            HertzMindlinJkr::default(),
+            MaterialTable::single(Material::default(), c),
+        )
+        .unwrap();
+        let fill = RandomFill {
+            region: Region { min: [0.002, 0.0, 0.002], max: [0.158, 0.03, 0.04] },
+            sizes: SizeDistribution::Uniform { min: 1.5e-3, max: 2.5e-3 },
+            material: 0,
+            target: FillTarget::Count(600),
+            seed: 4,
+            max_attempts: 100_000,
+        };
+        s.add_particles(&fill.generate().unwrap()).unwrap();
+        s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
+        s.add_wall(Wall::plane("left", Vec3::zeros(), Vec3::x(), 0)).unwrap();
+        s.add_wall(Wall::plane("right", Vec3::new(0.16, 0.0, 0.0), -Vec3::x(), 0)).unwrap();
+        let plate = TriMesh::rectangle(0, 0.1585, [-0.01, 0.0], [0.04, 0.05]);
+        let motion = WallMotion { velocity: Vec3::new(-0.2, 0.0, 0.0), ..Default::default() };
+        s.add_wall(Wall::mesh("plough", plate, 0).with_motion(motion)).unwrap();
+        s
+    };
+    let dir = std::env::temp_dir().join(format!("dem-ckpt-order-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("state.json");
+    let run = |threads: usize| {
+        with_threads(threads, || {
+            let mut straight = make();
+            straight.run(1500).unwrap();
+            let mut first = make();
+            first.run(700).unwrap();
+            first.save_checkpoint(&path).unwrap();
+            let adapted = first.grid().unwrap().order;
+            drop(first);
+            let mut resumed = Simulation::restore(&path, HertzMindlinJkr::default()).unwrap();
+            assert_eq!(resumed.grid().unwrap().order, adapted);
+            resumed.run(800).unwrap();
+            assert_eq!(state_hash(&straight), state_hash(&resumed));
+            assert_eq!(straight.wall_loads(), resumed.wall_loads());
+            (adapted, state_hash(&straight))
+        })
+    };
+    let (adapted, one) = run(1);
+    // The domain's cells make z slowest by default; the layer spans 27
+    // cells of x and 7 of z: x slowest, the periodic y fastest.
+    let default =
+        Grid::new(&Domain { min: [0.0; 3], max: [0.16, 0.03, 0.25], periodic: [false, true, false] }, 0.0058)
+            .unwrap()
+            .order;
+    assert_eq!(default, [2, 0, 1]);
+    assert_eq!(adapted, [0, 2, 1]);
+    assert_eq!(run(2).1, one);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// Inside `run`, each wall pass begins the next step (its first half kick
 /// and drift): the result must be that of the steps taken one by one, with
 /// a moving mesh, a removal region taking particles out, periodic wraps and

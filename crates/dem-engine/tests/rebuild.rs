@@ -170,3 +170,59 @@ fn binning_matches_a_stable_sort_by_cell() {
     assert_eq!(grid.sorted, expect);
     assert_eq!(*grid.cell_start.last().unwrap(), 100);
 }
+
+/// The re-sort's axis order follows where the particles are: a low heap
+/// spread along x in a domain tallest in z is ordered along x; a block as
+/// deep as it is long keeps the default; a periodic axis is never slowest.
+#[test]
+fn the_slowest_axis_is_the_one_the_particles_span_most() {
+    let domain = Domain { min: [0.0, 0.0, 0.0], max: [0.25, 0.05, 0.3], periodic: [false, false, false] };
+    let mut grid = Grid::new(&domain, 0.006).unwrap();
+    assert_eq!(grid.order[0], 2, "by cells per axis z is slowest: {:?}", grid.dims);
+    let default = grid.order;
+    let mut rng = Rng::new(9);
+    let mut cloud = |x: f64, z: f64| -> Vec<Vec3> {
+        (0..2000).map(|_| Vec3::new(rng.range(0.0, x), rng.range(0.0, 0.05), rng.range(0.0, z))).collect()
+    };
+    let low = cloud(0.24, 0.05);
+    grid.adapt_order(&low);
+    assert_eq!(grid.order, [0, 2, 1]);
+    // Spans are then about half a layer along x (fewer particles a layer).
+    let span = |g: &Grid, x: &[Vec3]| {
+        let mut g = g.clone();
+        g.bin(x);
+        let rank: Vec<usize> = {
+            let mut r = vec![0; x.len()];
+            for (k, &i) in g.sorted.iter().enumerate() {
+                r[i as usize] = k;
+            }
+            r
+        };
+        let mut spans = Vec::new();
+        for i in 0..x.len() {
+            for j in i + 1..x.len() {
+                if (x[i] - x[j]).norm() < 0.006 {
+                    spans.push(rank[i].abs_diff(rank[j]));
+                }
+            }
+        }
+        spans.sort_unstable();
+        spans[spans.len() * 999 / 1000]
+    };
+    let adapted = span(&grid, &low);
+    let mut plain = grid.clone();
+    plain.order = default;
+    let before = span(&plain, &low);
+    assert!(2 * adapted < before + before / 4, "99.9 % span along x {adapted}, along z {before}");
+    // Within 1.25 times the default's span: the default stays.
+    let block = cloud(0.12, 0.1);
+    grid.adapt_order(&block);
+    assert_eq!(grid.order, default);
+    // Periodic x: never slowest, whatever the particles span.
+    let periodic = Domain { periodic: [true, false, false], ..domain };
+    let mut grid = Grid::new(&periodic, 0.006).unwrap();
+    let default = grid.order;
+    assert_eq!(default[2], 0);
+    grid.adapt_order(&low);
+    assert_eq!(grid.order, default);
+}
