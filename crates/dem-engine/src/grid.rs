@@ -9,7 +9,7 @@ use crate::error::EngineError;
 /// than the default slowest one for [`Grid::adapt_order`] to make it the
 /// slowest: 1.25. Within that the default stays, so a bed about as deep
 /// as it is wide keeps its order.
-pub const ADAPT_RATIO: f64 = 1.25;
+const ADAPT_RATIO: f64 = 1.25;
 
 /// Particles binned into cubic-ish cells at least `cell_size` wide.
 ///
@@ -76,16 +76,17 @@ impl Grid {
     /// span is about the particles of one layer of cells across the
     /// slowest axis, so that axis should be the one the particles span
     /// the most cells of. The default order (by the domain's cells per
-    /// axis) stays unless a non-periodic axis spans at least
-    /// [`ADAPT_RATIO`] times the cells the particles span along the
-    /// default's slowest axis; that axis then varies slowest, the other
-    /// two by the same rule (periodic fastest). Depends on the positions
-    /// only (not on the order before), so a restored run chooses as the
-    /// uninterrupted one. On a collapsed heap in the 50 mm slice (4 000
-    /// particles, 0.25 m long and 0.1 m high in a domain 0.29 m high), the
-    /// default (height slowest) gave pair spans of 2 048 indices and a pair
-    /// loop two threads ran 1.55 times as fast as one; along the length,
-    /// half that (`docs/benchmarks.md`, session 20).
+    /// axis) stays unless a non-periodic axis spans at least 1.25 times
+    /// the cells the particles span along the default's slowest axis; that
+    /// axis then varies slowest, the other two by the same rule (periodic
+    /// fastest). Depends on the positions only (not on the order before),
+    /// so a restored run chooses as the uninterrupted one. On a collapsed
+    /// heap in the 50 mm slice (4 000 particles, 0.25 m long and 0.1 m high
+    /// in a domain 0.29 m high) the default (height slowest) gave pair
+    /// spans of 2 048 indices, and the run went only 1.55 times as fast on
+    /// two threads as on one; along the length the spans are half that and
+    /// the pair loop goes 1.90 times as fast (`docs/collapse-fidelity.md`,
+    /// session 20).
     pub fn adapt_order(&mut self, positions: &[Vec3]) {
         self.order = self.default_order;
         if positions.is_empty() {

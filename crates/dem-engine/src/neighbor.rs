@@ -262,9 +262,11 @@ thread_local! {
     /// thread's life and never freed. Made and freed at each build (as
     /// rayon's `map_init` would), a block-sized scratch is a freed mmapped
     /// block, which raises glibc's mmap threshold above the blocks' own
-    /// size; the blocks then come from heaps that keep what they free and
-    /// the process's peak RSS grows by a fifth (`docs/benchmarks.md`,
-    /// session 20). The price is one block's rows a thread.
+    /// size; the blocks then come from heaps that keep what they free (this
+    /// scratch, the re-sort's maps and a full rebuild's old blocks, freed,
+    /// cost 50 B a particle of peak RSS on the 64 000 Hertz bed:
+    /// `docs/benchmarks.md`, session 20). The price is one block's rows a
+    /// thread.
     static BUILD_SCRATCH: RefCell<(Vec<u32>, BlockRows)> = RefCell::new((Vec::with_capacity(32), BlockRows::default()));
 }
 
