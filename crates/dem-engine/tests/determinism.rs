@@ -25,27 +25,8 @@ fn pour_config() -> SimConfig {
 }
 
 fn pour_from(config: SimConfig) -> Simulation {
-    let c = PairCoefficients {
-        restitution: 0.3,
-        static_friction: 0.4,
-        rolling_friction: 0.1,
-        surface_energy: 1.0,
-    };
-    let mut s =
-        Simulation::new(config, HertzMindlinJkr::default(), MaterialTable::single(Material::default(), c))
-            .unwrap();
-    let fill = RandomFill {
-        region: Region { min: [0.002, 0.0, 0.01], max: [0.058, 0.03, 0.078] },
-        sizes: SizeDistribution::Uniform { min: 1.5e-3, max: 2.5e-3 },
-        material: 0,
-        target: FillTarget::Count(700),
-        seed: 3,
-        max_attempts: 100_000,
-    };
-    s.add_particles(&fill.generate().unwrap()).unwrap();
-    s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
-    s.add_wall(Wall::plane("left", Vec3::zeros(), Vec3::x(), 0)).unwrap();
-    s.add_wall(Wall::plane("right", Vec3::new(0.06, 0.0, 0.0), -Vec3::x(), 0)).unwrap();
+    let region = Region { min: [0.002, 0.0, 0.01], max: [0.058, 0.03, 0.078] };
+    let mut s = cohesive_box(config, region, 700, 3, 0.06);
     let ramp = TriMesh::from_triangles(
         "ramp",
         &[
@@ -56,6 +37,33 @@ fn pour_from(config: SimConfig) -> Simulation {
     .unwrap();
     let motion = WallMotion { velocity: Vec3::new(0.0, 0.0, 0.05), start_time: 0.02, ..Default::default() };
     s.add_wall(Wall::mesh("ramp", ramp, 0).with_motion(motion)).unwrap();
+    s
+}
+
+/// A cohesive fill of `count` particles in `region`, a floor and walls at
+/// x = 0 and x = `right`.
+fn cohesive_box(config: SimConfig, region: Region, count: usize, seed: u64, right: f64) -> Simulation {
+    let c = PairCoefficients {
+        restitution: 0.3,
+        static_friction: 0.4,
+        rolling_friction: 0.1,
+        surface_energy: 1.0,
+    };
+    let mut s =
+        Simulation::new(config, HertzMindlinJkr::default(), MaterialTable::single(Material::default(), c))
+            .unwrap();
+    let fill = RandomFill {
+        region,
+        sizes: SizeDistribution::Uniform { min: 1.5e-3, max: 2.5e-3 },
+        material: 0,
+        target: FillTarget::Count(count),
+        seed,
+        max_attempts: 100_000,
+    };
+    s.add_particles(&fill.generate().unwrap()).unwrap();
+    s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
+    s.add_wall(Wall::plane("left", Vec3::zeros(), Vec3::x(), 0)).unwrap();
+    s.add_wall(Wall::plane("right", Vec3::new(right, 0.0, 0.0), -Vec3::x(), 0)).unwrap();
     s
 }
 
@@ -129,30 +137,8 @@ fn an_adapted_axis_order_survives_a_checkpoint() {
             sort_every: 4,
             ..SimConfig::default()
         };
-        let c = PairCoefficients {
-            restitution: 0.3,
-            static_friction: 0.4,
-            rolling_friction: 0.1,
-            surface_energy: 1.0,
-        };
-        let mut s = Simulation::new(
-            config,
-            HertzMindlinJkr::default(),
-            MaterialTable::single(Material::default(), c),
-        )
-        .unwrap();
-        let fill = RandomFill {
-            region: Region { min: [0.002, 0.0, 0.002], max: [0.158, 0.03, 0.04] },
-            sizes: SizeDistribution::Uniform { min: 1.5e-3, max: 2.5e-3 },
-            material: 0,
-            target: FillTarget::Count(600),
-            seed: 4,
-            max_attempts: 100_000,
-        };
-        s.add_particles(&fill.generate().unwrap()).unwrap();
-        s.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), 0)).unwrap();
-        s.add_wall(Wall::plane("left", Vec3::zeros(), Vec3::x(), 0)).unwrap();
-        s.add_wall(Wall::plane("right", Vec3::new(0.16, 0.0, 0.0), -Vec3::x(), 0)).unwrap();
+        let region = Region { min: [0.002, 0.0, 0.002], max: [0.158, 0.03, 0.04] };
+        let mut s = cohesive_box(config, region, 600, 4, 0.16);
         let plate = TriMesh::rectangle(0, 0.1585, [-0.01, 0.0], [0.04, 0.05]);
         let motion = WallMotion { velocity: Vec3::new(-0.2, 0.0, 0.0), ..Default::default() };
         s.add_wall(Wall::mesh("plough", plate, 0).with_motion(motion)).unwrap();
