@@ -11,6 +11,14 @@ use crate::error::EngineError;
 /// as it is wide keeps its order.
 const ADAPT_RATIO: f64 = 1.25;
 
+/// The order of [`Grid::new`], from the cells per axis alone: slowest
+/// first, non-periodic before periodic, then more cells first.
+fn default_order(dims: [usize; 3], periodic: [bool; 3]) -> [usize; 3] {
+    let mut order = [0usize, 1, 2];
+    order.sort_by_key(|&k| (periodic[k], std::cmp::Reverse(dims[k]), k));
+    order
+}
+
 /// Particles binned into cubic-ish cells at least `cell_size` wide.
 ///
 /// Cells are numbered with the periodic axes varying fastest and the
@@ -27,8 +35,6 @@ pub struct Grid {
     /// axes fastest, then by cells per axis, unless
     /// [`Grid::adapt_order`] chose otherwise at the last re-sort.
     pub order: [usize; 3],
-    /// The order from the cells per axis alone ([`Grid::new`]'s).
-    default_order: [usize; 3],
     /// `cell_start[c]..cell_start[c+1]` indexes `sorted` for cell c.
     pub cell_start: Vec<u32>,
     /// Particle indices sorted by cell.
@@ -56,14 +62,10 @@ impl Grid {
             dims[k] = n;
             width[k] = l / n as f64;
         }
-        let mut order = [0usize, 1, 2];
-        // Slowest first: non-periodic before periodic, then more cells first.
-        order.sort_by_key(|&k| (domain.periodic[k], std::cmp::Reverse(dims[k]), k));
         Ok(Self {
             dims,
             width,
-            order,
-            default_order: order,
+            order: default_order(dims, domain.periodic),
             cell_start: vec![],
             sorted: vec![],
             origin: domain.min,
@@ -88,7 +90,7 @@ impl Grid {
     /// the pair loop goes 1.90 times as fast (`docs/collapse-fidelity.md`,
     /// session 20).
     pub fn adapt_order(&mut self, positions: &[Vec3]) {
-        self.order = self.default_order;
+        self.order = default_order(self.dims, self.periodic);
         if positions.is_empty() {
             return;
         }
@@ -102,7 +104,7 @@ impl Grid {
             }
         }
         let spans: [usize; 3] = std::array::from_fn(|k| hi[k] - lo[k] + 1);
-        let slow = self.default_order[0];
+        let slow = self.order[0];
         let best = (0..3).filter(|&k| !self.periodic[k]).max_by_key(|&k| (spans[k], std::cmp::Reverse(k)));
         if let Some(best) = best {
             if best != slow && spans[best] as f64 >= ADAPT_RATIO * spans[slow] as f64 {
