@@ -368,5 +368,26 @@ fn a_bad_particle_in_a_batch_adds_none_of_it() {
         }
     }
     assert_eq!(lattice.sites().len(), 18);
-    assert_eq!(lattice.generate(), lattice.sites().collect::<Vec<_>>());
+    // The sites and their displacements against the documented rule
+    // written out: x fastest, then y, then z, one seeded draw per jittered
+    // axis in that order (what `generate` gave before it used `sites`).
+    let mut rng = Rng::new(lattice.seed);
+    let mut expect = Vec::new();
+    for k in 0..lattice.counts[2] {
+        for j in 0..lattice.counts[1] {
+            for i in 0..lattice.counts[0] {
+                let mut x =
+                    Vec3::new(i as f64, j as f64, k as f64) * lattice.spacing + Vec3::from(lattice.origin);
+                for a in 0..3 {
+                    if lattice.jitter[a] > 0.0 {
+                        x[a] += rng.range(-lattice.jitter[a], lattice.jitter[a]);
+                    }
+                }
+                expect.push(x);
+            }
+        }
+    }
+    let got: Vec<Vec3> = lattice.sites().map(|p| p.position).collect();
+    assert_eq!(got, expect);
+    assert_eq!(p.position[1..], expect[..]);
 }
