@@ -11,6 +11,7 @@ use std::process::Command;
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
 use dem_engine::bench_bed::{run_args, BedArgs, BedModel};
+use dem_engine::PairKernel;
 
 /// Arguments of `bench-bed`.
 #[derive(Args)]
@@ -35,6 +36,11 @@ pub struct BenchBed {
     /// load mostly taken out (`dem_engine::bench_paired`).
     #[arg(long)]
     paired: bool,
+    /// The pair loop's kernel: `auto` evaluates the standard law's contacts
+    /// four at a time on CPUs with AVX2, `scalar` one at a time (the same
+    /// bits; `scalar` is the gauge of the timings before session 23).
+    #[arg(long, value_enum, default_value_t = Kernel::Auto)]
+    kernel: Kernel,
     /// Run the bed inside this process instead of `dem-bench-bed` (the
     /// same figures, but peak RSS then counts xtask's code too).
     #[arg(long)]
@@ -45,6 +51,12 @@ pub struct BenchBed {
 enum Model {
     Hertz,
     Jkr,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Kernel {
+    Auto,
+    Scalar,
 }
 
 pub fn run(args: BenchBed) -> anyhow::Result<()> {
@@ -58,6 +70,10 @@ pub fn run(args: BenchBed) -> anyhow::Result<()> {
         settle: args.settle,
         steps: args.steps,
         paired: args.paired,
+        kernel: match args.kernel {
+            Kernel::Auto => PairKernel::Auto,
+            Kernel::Scalar => PairKernel::Scalar,
+        },
     };
     if args.in_process {
         println!("{}", run_args(&bed)?);

@@ -30,11 +30,29 @@ pub trait ContactLaw: Send + Sync {
 
     /// Adds this law's forces to `ctx.forces`, updating `ctx.history`.
     fn evaluate(&self, ctx: &mut ContactContext<'_>);
+
+    /// Whether this law never changes a contact's forces or history (the
+    /// unit law `()`). Default: false.
+    fn is_noop(&self) -> bool {
+        false
+    }
+
+    /// The standard law, when this stack is exactly that law (stacked with
+    /// no-ops only): the engine may then evaluate its sphere-sphere
+    /// contacts four at a time ([`crate::ContactsX4`]), with the same bits.
+    /// Default: `None` (every contact through [`Self::evaluate`]).
+    fn as_standard(&self) -> Option<&crate::HertzMindlinJkr> {
+        None
+    }
 }
 
 impl ContactLaw for () {
     fn history_needs(&self) -> HistoryNeeds {
         HistoryNeeds::NONE
+    }
+
+    fn is_noop(&self) -> bool {
+        true
     }
 
     #[inline]
@@ -66,6 +84,28 @@ macro_rules! tuple_law {
                 let ($($name,)+) = self;
                 $( $name.evaluate(ctx); )+
             }
+
+            fn is_noop(&self) -> bool {
+                #[allow(non_snake_case)]
+                let ($($name,)+) = self;
+                true $( && $name.is_noop() )+
+            }
+
+            fn as_standard(&self) -> Option<&crate::HertzMindlinJkr> {
+                // Exactly one member is the standard law, the others no-ops.
+                #[allow(non_snake_case)]
+                let ($($name,)+) = self;
+                let mut found = None;
+                let mut others = 0usize;
+                $(
+                    match $name.as_standard() {
+                        Some(l) if found.is_none() => found = Some(l),
+                        _ if $name.is_noop() => {}
+                        _ => others += 1,
+                    }
+                )+
+                found.filter(|_| others == 0)
+            }
         }
     };
 }
@@ -89,6 +129,12 @@ impl<L: ContactLaw + ?Sized> ContactLaw for &L {
     #[inline]
     fn evaluate(&self, ctx: &mut ContactContext<'_>) {
         (**self).evaluate(ctx)
+    }
+    fn is_noop(&self) -> bool {
+        (**self).is_noop()
+    }
+    fn as_standard(&self) -> Option<&crate::HertzMindlinJkr> {
+        (**self).as_standard()
     }
 }
 

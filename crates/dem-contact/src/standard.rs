@@ -52,6 +52,10 @@ impl ContactLaw for HertzMindlinJkr {
         self.jkr.max_gap(pair, r_eff).max(self.capillary.max_gap(pair, r_eff))
     }
 
+    fn as_standard(&self) -> Option<&HertzMindlinJkr> {
+        Some(self)
+    }
+
     // Always inlined: it is the body of the engine's contact loop, and a
     // call per contact cost ~10 % of the bed benchmark (perf).
     #[inline(always)]

@@ -24,6 +24,7 @@ use crate::config::SimConfig;
 use crate::counters::PhaseMicros;
 use crate::domain::Domain;
 use crate::error::EngineError;
+use crate::forces::PairKernel;
 use crate::insertion::Lattice;
 use crate::materials::MaterialTable;
 use crate::observe::coordination_number;
@@ -103,6 +104,10 @@ pub struct BedReport {
     pub threads: usize,
     /// `hertz` or `jkr`.
     pub model: BedModel,
+    /// Whether the pair loop evaluated its contacts four at a time
+    /// ([`PairKernel`]; the same bits either way).
+    #[serde(default)]
+    pub four_lane: bool,
     /// Wall-clock seconds of the timed steps.
     pub seconds: f64,
     /// Particles × steps / seconds.
@@ -156,8 +161,20 @@ pub(crate) fn segment_lengths(steps: u64) -> Vec<u64> {
 /// Runs `settle` untimed steps then `steps` timed ones, in [`SEGMENTS`]
 /// segments (the same bits as one run: a run equals its steps one by one).
 pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<BedReport, EngineError> {
+    run_bed_kernel(n, model, settle, steps, PairKernel::Auto)
+}
+
+/// [`run_bed`] with the pair loop's kernel chosen.
+pub fn run_bed_kernel(
+    n: usize,
+    model: BedModel,
+    settle: u64,
+    steps: u64,
+    kernel: PairKernel,
+) -> Result<BedReport, EngineError> {
     let baseline_rss_bytes = proc_status_bytes("VmRSS:");
     let mut sim = build_bed(n, model)?;
+    sim.set_pair_kernel(kernel);
     sim.run(settle)?;
     let r0 = sim.rebuild_count();
     sim.enable_counters(true);
@@ -177,6 +194,7 @@ pub fn run_bed(n: usize, model: BedModel, settle: u64, steps: u64) -> Result<Bed
         steps,
         threads: rayon::current_num_threads(),
         model,
+        four_lane: sim.four_lane_pairs(),
         seconds,
         particle_steps_per_s: np as f64 * steps as f64 / seconds,
         segments: lengths.len() as u64,
@@ -217,17 +235,27 @@ pub struct BedArgs {
     /// Time one thread against `threads` (default two) on the same bed,
     /// segment by segment in turn ([`crate::bench_paired`]). Default: false.
     pub paired: bool,
+    /// The pair loop's kernel (`--kernel auto|scalar`). Default: `Auto`.
+    pub kernel: PairKernel,
 }
 
 impl Default for BedArgs {
     fn default() -> Self {
-        Self { n: 20, model: BedModel::Hertz, threads: None, settle: 20_000, steps: 5_000, paired: false }
+        Self {
+            n: 20,
+            model: BedModel::Hertz,
+            threads: None,
+            settle: 20_000,
+            steps: 5_000,
+            paired: false,
+            kernel: PairKernel::Auto,
+        }
     }
 }
 
 impl BedArgs {
     /// Parses `--n N --model hertz|jkr --threads T --settle S --steps K
-    /// --paired` (each optional, `--opt value` or `--opt=value`; `--paired`
+    /// --kernel auto|scalar --paired` (each optional, `--opt value` or `--opt=value`; `--paired`
     /// takes no value); the error names the option and the problem.
     pub fn parse<I: IntoIterator<Item = String>>(args: I) -> Result<Self, String> {
         let mut out = Self::default();
@@ -255,9 +283,16 @@ impl BedArgs {
                         v => return Err(format!("--model: '{v}' is neither 'hertz' nor 'jkr'")),
                     }
                 }
+                "--kernel" => {
+                    out.kernel = match value()?.as_str() {
+                        "auto" => PairKernel::Auto,
+                        "scalar" => PairKernel::Scalar,
+                        v => return Err(format!("--kernel: '{v}' is neither 'auto' nor 'scalar'")),
+                    }
+                }
                 _ => {
                     return Err(format!(
-                        "unknown option '{name}' (options: --n --model --threads --settle --steps --paired)"
+                        "unknown option '{name}' (options: --n --model --threads --settle --steps --kernel --paired)"
                     ))
                 }
             }
@@ -288,6 +323,9 @@ impl BedArgs {
         if let Some(t) = self.threads {
             v.push(format!("--threads={t}"));
         }
+        if self.kernel == PairKernel::Scalar {
+            v.push("--kernel=scalar".into());
+        }
         if self.paired {
             v.push("--paired".into());
         }
@@ -298,7 +336,8 @@ impl BedArgs {
 /// Runs the bed as `args` say, in a thread pool of `args.threads`
 /// (`args.paired` is not read: see [`run_args`]).
 pub fn run_bed_with(args: &BedArgs) -> Result<BedReport, EngineError> {
-    thread_pool(args.threads)?.install(|| run_bed(args.n, args.model, args.settle, args.steps))
+    thread_pool(args.threads)?
+        .install(|| run_bed_kernel(args.n, args.model, args.settle, args.steps, args.kernel))
 }
 
 /// A thread pool of `threads` (`None`: rayon's default, all cores).

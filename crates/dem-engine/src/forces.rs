@@ -124,11 +124,47 @@ pub(crate) fn contact_kernel<L: ContactLaw, H: HistorySlot>(
     Some(PairOut { f, ti: out.torque_i - c * ai, tj: out.torque_j - c * aj })
 }
 
+/// Which kernel the pair loop uses for its blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PairKernel {
+    /// Four contacts at a time where the law is the standard one in a
+    /// configuration it supports ([`dem_contact::HertzMindlinJkr::supports_x4`])
+    /// and the CPU has AVX2; one at a time otherwise. The same bits either
+    /// way. The default.
+    #[default]
+    Auto,
+    /// One contact at a time, always.
+    Scalar,
+}
+
+impl PairKernel {
+    /// The standard law the four-lane kernel would evaluate, when it is
+    /// used for `law` on this CPU.
+    pub(crate) fn four_lane<L: ContactLaw>(self, law: &L) -> Option<&dem_contact::HertzMindlinJkr> {
+        if self == PairKernel::Scalar || !avx2() {
+            return None;
+        }
+        law.as_standard().filter(|l| l.supports_x4())
+    }
+}
+
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// Adds all pair forces and torques into `force` and `torque`.
 /// `contacts[k]` holds block k's interacting pairs of the previous call
 /// (the schedule's estimate of its work) and is updated with this call's.
 pub(crate) fn pair_forces<L: ContactLaw>(
     law: &L,
+    kernel: PairKernel,
     s: &Shared<'_>,
     nl: &mut NeighborList,
     force: &mut [Vec3],
@@ -181,6 +217,7 @@ pub(crate) fn pair_forces<L: ContactLaw>(
         .collect();
     let tasks: Vec<(usize, &mut BlockRows)> = nl.blocks.iter_mut().enumerate().collect();
     let workers = rayon::current_num_threads();
+    let x4 = kernel.four_lane(law);
     let counted =
         crate::parallel::run_graph(tasks, &priority, &block_order(nb, reach), workers, |(k, rows)| {
             // Never contended: the order of `block_order` keeps tasks that
@@ -189,7 +226,14 @@ pub(crate) fn pair_forces<L: ContactLaw>(
                 .iter()
                 .map(|w| w.lock().expect("pair-loop window"))
                 .collect();
-            run_block(k, rows, &mut ws)
+            match x4 {
+                #[cfg(target_arch = "x86_64")]
+                #[allow(unsafe_code)]
+                // SAFETY: `four_lane` returns a law only where the CPU has
+                // AVX2, the one requirement of `run_block_avx2`.
+                Some(std) => unsafe { crate::pair_x4::run_block_avx2(std, s, k * b, rows, &mut ws, shift) },
+                _ => run_block(k, rows, &mut ws),
+            }
         });
     drop(windows);
     contacts.copy_from_slice(&counted);
@@ -211,9 +255,9 @@ const CONTACT_WEIGHT: u64 = 8;
 
 /// The force and torque rows of one block, written by the pair loop's
 /// tasks of that block and of the `reach` blocks before it.
-struct Window<'a> {
-    force: &'a mut [Vec3],
-    torque: &'a mut [Vec3],
+pub(crate) struct Window<'a> {
+    pub force: &'a mut [Vec3],
+    pub torque: &'a mut [Vec3],
 }
 
 /// The pair loop's order of blocks, as the tasks each one unlocks: block

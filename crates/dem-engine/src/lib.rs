@@ -42,6 +42,8 @@ mod integrate;
 mod materials;
 mod neighbor;
 pub mod observe;
+#[cfg(target_arch = "x86_64")]
+mod pair_x4;
 pub mod parallel;
 mod particles;
 mod simulation;
@@ -54,6 +56,7 @@ pub use config::{Region, SimConfig};
 pub use counters::{PhaseMicros, PhaseTimes};
 pub use domain::Domain;
 pub use error::EngineError;
+pub use forces::PairKernel;
 pub use grid::Grid;
 pub use materials::{MaterialTable, PairMatrix};
 pub use neighbor::NeighborList;

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use crate::config::SimConfig;
 use crate::counters::{Counters, PhaseTimes};
 use crate::error::EngineError;
-use crate::forces::{pair_forces, wall_forces, Motion, Shared, WallNow};
+use crate::forces::{pair_forces, wall_forces, Motion, PairKernel, Shared, WallNow};
 use crate::grid::Grid;
 use crate::integrate::{start_chunk, ChunkState, PassSummary, StartStep};
 use crate::materials::{MaterialTable, PairMatrix};
@@ -93,6 +93,8 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     pub(crate) begun: Option<PassSummary>,
     /// Time per phase, when enabled ([`Simulation::enable_counters`]).
     pub(crate) counters: Counters,
+    /// The pair loop's kernel (not state: every kernel gives the same bits).
+    pub(crate) kernel: PairKernel,
 }
 
 impl<L: ContactLaw> Simulation<L> {
@@ -119,6 +121,7 @@ impl<L: ContactLaw> Simulation<L> {
             wall_disp_at_build: Vec::new(),
             wall_loads: Vec::new(),
             block_contacts: Vec::new(),
+            kernel: PairKernel::default(),
             new_of_old: Vec::new(),
             rebuilds: 0,
             removed: 0,
@@ -306,6 +309,19 @@ impl<L: ContactLaw> Simulation<L> {
     /// default; on, a step reads the clock a few times.
     pub fn enable_counters(&mut self, on: bool) {
         self.counters.enabled = on;
+    }
+
+    /// Chooses the pair loop's kernel. Every kernel gives the same bits;
+    /// [`PairKernel::Scalar`] is there to compare them and to time the
+    /// four-lane one against it. Default: [`PairKernel::Auto`].
+    pub fn set_pair_kernel(&mut self, kernel: PairKernel) {
+        self.kernel = kernel;
+    }
+
+    /// Whether the pair loop evaluates its contacts four at a time (the
+    /// kernel chosen, the law and the CPU allow it).
+    pub fn four_lane_pairs(&self) -> bool {
+        self.kernel.four_lane(&self.law).is_some()
     }
 
     /// The time per phase counted so far.
@@ -527,6 +543,7 @@ impl<L: ContactLaw> Simulation<L> {
         let t0 = self.counters.start();
         pair_forces(
             &self.law,
+            self.kernel,
             &pairs,
             &mut self.neighbors,
             &mut p.force,

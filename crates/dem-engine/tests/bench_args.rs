@@ -2,6 +2,7 @@
 //! and bad ones refused with the option named.
 
 use dem_engine::bench_bed::{BedArgs, BedModel};
+use dem_engine::PairKernel;
 
 fn parse(s: &str) -> Result<BedArgs, String> {
     BedArgs::parse(s.split_whitespace().map(String::from))
@@ -9,10 +10,18 @@ fn parse(s: &str) -> Result<BedArgs, String> {
 
 #[test]
 fn options_parse_in_both_spellings_and_round_trip() {
-    let a = parse("--n 40 --model=jkr --threads 2 --settle=100 --steps 7").unwrap();
+    let a = parse("--n 40 --model=jkr --threads 2 --settle=100 --steps 7 --kernel scalar").unwrap();
     assert_eq!(
         a,
-        BedArgs { n: 40, model: BedModel::Jkr, threads: Some(2), settle: 100, steps: 7, paired: false }
+        BedArgs {
+            n: 40,
+            model: BedModel::Jkr,
+            threads: Some(2),
+            settle: 100,
+            steps: 7,
+            paired: false,
+            kernel: PairKernel::Scalar
+        }
     );
     assert_eq!(BedArgs::parse(a.to_args()).unwrap(), a);
     let p = parse("--paired --threads=3").unwrap();
@@ -28,6 +37,7 @@ fn bad_options_name_the_option() {
     assert!(parse("--n").unwrap_err().contains("--n: missing value"));
     assert!(parse("--steps ten").unwrap_err().contains("--steps: 'ten'"));
     assert!(parse("--model dry").unwrap_err().contains("--model: 'dry'"));
+    assert!(parse("--kernel simd").unwrap_err().contains("--kernel: 'simd'"));
     assert!(parse("--threads 0").unwrap_err().contains("--threads"));
     assert!(parse("--seed 3").unwrap_err().contains("unknown option '--seed'"));
     assert!(parse("--paired=yes").unwrap_err().contains("--paired takes no value"));

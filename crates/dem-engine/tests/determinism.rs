@@ -238,3 +238,38 @@ fn counters_time_the_phases_and_change_no_bit() {
     assert!(t.first_pass > Duration::ZERO);
     assert_eq!(state_hash(&plain), state_hash(&counted));
 }
+
+/// The four-lane pair kernel (AVX2) gives the scalar kernel's bits: a
+/// cohesive pour with rolling resistance, far pairs and walls, and the
+/// same pour without cohesion (the Hertz lanes), on one thread and on two.
+#[test]
+fn four_lane_pair_loop_keeps_every_bit() {
+    let hertz = PairCoefficients {
+        restitution: 0.5,
+        static_friction: 0.5,
+        rolling_friction: 0.2,
+        surface_energy: 0.0,
+    };
+    for cohesive in [true, false] {
+        for threads in [1, 2] {
+            let run = |kernel: PairKernel| {
+                with_threads(threads, || {
+                    let mut s = pour();
+                    if !cohesive {
+                        s.set_pair(0, 0, hertz).unwrap();
+                    }
+                    s.set_pair_kernel(kernel);
+                    s.run(4000).unwrap();
+                    let contacts = dem_engine::observe::coordination_number(&s);
+                    (state_hash(&s), s.wall_loads().to_vec(), s.four_lane_pairs(), contacts)
+                })
+            };
+            let (scalar, four) = (run(PairKernel::Scalar), run(PairKernel::Auto));
+            assert!(!scalar.2);
+            assert!(scalar.3 > 2.0, "a packed pour: {} contacts a particle", scalar.3);
+            #[cfg(target_arch = "x86_64")]
+            assert_eq!(four.2, std::arch::is_x86_feature_detected!("avx2"));
+            assert_eq!((scalar.0, &scalar.1), (four.0, &four.1), "cohesive {cohesive}, {threads} threads");
+        }
+    }
+}

@@ -5,7 +5,7 @@
 //! `ω_r = ω_rel − (ω_rel·n)n`: spin about the normal (twisting) is not
 //! rolling and is left free, as in LAMMPS's `rolling sds` and EPSD.
 
-mod constant_torque;
+pub(crate) mod constant_torque;
 mod epsd;
 
 pub use epsd::{EpsdParams, EpsdStiffness};

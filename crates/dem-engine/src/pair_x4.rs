@@ -1,0 +1,173 @@
+//! One block of the pair loop with the standard law evaluated four
+//! contacts at a time ([`dem_contact::ContactsX4`]), on CPUs with AVX2.
+//!
+//! The block's rows are scanned in the scalar loop's order; each pair in
+//! reach joins a batch of four, and a full batch is evaluated at once and
+//! then added into the forces and torques in the order its pairs were
+//! found. Every pair's force is computed with the scalar kernel's
+//! operations in its order ([`crate::forces::contact_kernel`]) and the
+//! sums receive the same numbers in the same order, so the results are
+//! the scalar loop's bit for bit (tests `four_lane_pair_loop_keeps_every_bit`
+//! and the benchmark's state hash). A batch may span rows: a pair's force
+//! depends only on the state at the start of the step and its own history.
+
+use std::sync::MutexGuard;
+
+use dem_contact::lanes::{F4, V4};
+use dem_contact::{ContactsX4, HertzMindlinJkr, Vec3};
+
+use crate::forces::{Shared, Window};
+use crate::neighbor::{to_f64, BlockRows, HistorySlot, PairState};
+
+/// Pairs in reach waiting for a batch.
+#[derive(Default)]
+struct Pending {
+    len: usize,
+    /// Local row (i − base).
+    row: [usize; 4],
+    i: [usize; 4],
+    j: [usize; 4],
+    /// Neighbour entry.
+    e: [usize; 4],
+    d: [[f64; 3]; 4],
+    dist2: [f64; 4],
+}
+
+/// Runs block `k`'s pairs (as `forces::pair_forces`'s scalar block) and
+/// returns how many interact. `shift` is log₂ of the block size `b`.
+#[inline(always)]
+pub(crate) fn run_block_x4(
+    law: &HertzMindlinJkr,
+    s: &Shared<'_>,
+    base: usize,
+    blk: &mut BlockRows,
+    ws: &mut [MutexGuard<'_, Window<'_>>],
+    shift: u32,
+) -> u32 {
+    let rows = blk.start.len() - 1;
+    let mut touching = 0u32;
+    let mut p = Pending::default();
+    for r in 0..rows {
+        let i = base + r;
+        let (ri, mi) = (s.radius[i], s.material[i]);
+        for e in blk.start[r] as usize..blk.start[r + 1] as usize {
+            let j = blk.partner(i, e);
+            let d = s.domain.delta(&s.pos[i], &s.pos[j]);
+            let cut = ri + s.radius[j] + s.matrix.gap(mi, s.material[j]);
+            let dist2 = d.norm_squared();
+            if dist2 >= cut * cut || dist2 == 0.0 {
+                let mut slot = blk.slot(e);
+                if !slot.is_clear() {
+                    slot.clear();
+                }
+                continue;
+            }
+            let l = p.len;
+            (p.row[l], p.i[l], p.j[l], p.e[l], p.d[l], p.dist2[l]) = (r, i, j, e, d.into(), dist2);
+            p.len += 1;
+            if p.len == 4 {
+                touching += flush(law, s, blk, &mut p, ws, shift);
+            }
+        }
+    }
+    if p.len > 0 {
+        touching += flush(law, s, blk, &mut p, ws, shift);
+    }
+    touching
+}
+
+/// Evaluates the pending pairs (lanes past `p.len` repeat lane 0 and are
+/// dropped), stores their histories and adds their forces in order.
+#[inline(always)]
+fn flush(
+    law: &HertzMindlinJkr,
+    s: &Shared<'_>,
+    blk: &mut BlockRows,
+    p: &mut Pending,
+    ws: &mut [MutexGuard<'_, Window<'_>>],
+    shift: u32,
+) -> u32 {
+    let n = p.len;
+    p.len = 0;
+    let lane = |l: usize| if l < n { l } else { 0 };
+    let f4 = |x: &dyn Fn(usize) -> f64| F4(std::array::from_fn(|l| x(lane(l))));
+    let v4 = |x: &dyn Fn(usize) -> Vec3| V4::from_lanes(std::array::from_fn(|l| x(lane(l)).into()));
+    let (i, j) = (p.i, p.j);
+    let ri = f4(&|l| s.radius[i[l]]);
+    let rj = f4(&|l| s.radius[j[l]]);
+    // contact_kernel's geometry, lane by lane.
+    let dist = f4(&|l| p.dist2[l]).sqrt();
+    let normal = V4::from_lanes(std::array::from_fn(|l| p.d[lane(l)])) / dist;
+    let delta = ri + rj - dist;
+    let half = F4::splat(0.5);
+    let (ai, aj) = (ri - half * delta, rj - half * delta);
+    let vi = v4(&|l| s.vel[i[l]]);
+    let vj = v4(&|l| s.vel[j[l]]);
+    let wi = v4(&|l| s.omega[i[l]]);
+    let wj = v4(&|l| s.omega[j[l]]);
+    let v_rel = vi - vj - (wi * ai + wj * aj).cross(normal);
+    let states: [PairState; 4] = std::array::from_fn(|l| blk.state[p.e[lane(l)]]);
+    let c = ContactsX4 {
+        pair: std::array::from_fn(|l| s.matrix.get(s.material[i[lane(l)]], s.material[j[lane(l)]])),
+        overlap: delta,
+        normal,
+        radius_i: ri,
+        radius_j: rj,
+        mass_i: f4(&|l| s.mass[i[l]]),
+        mass_j: f4(&|l| s.mass[j[l]]),
+        v_rel,
+        omega_rel: wi - wj,
+        tangential: V4::from_lanes(states.map(|st| to_f64(&st.tangential).into())),
+        contact_radius: F4(states.map(|st| st.contact_radius)),
+        flags: states.map(|st| st.flags),
+    };
+    let out = law.evaluate_x4(&c, s.dt);
+    // ContactForces::force (no extra force) and the tangential moments.
+    let f = normal * out.normal_total + out.tangential + V4::zero();
+    let m = normal.cross(f);
+    let ti = out.torque_i - m * ai;
+    let tj = out.torque_j - m * aj;
+    let b = 1usize << shift;
+    let mut touching = 0;
+    for l in 0..n {
+        let e = p.e[l];
+        if !out.interacting.get(l) {
+            blk.slot(e).clear();
+            continue;
+        }
+        let sp = out.spring.lane(l);
+        blk.state[e] = PairState {
+            tangential: [sp[0] as f32, sp[1] as f32, sp[2] as f32],
+            flags: out.flags[l],
+            contact_radius: out.contact_radius.0[l],
+        };
+        let fl = Vec3::from(f.lane(l));
+        let r = p.row[l];
+        ws[0].force[r] += fl;
+        ws[0].torque[r] += Vec3::from(ti.lane(l));
+        let jr = j[l] - (i[l] - r);
+        let w = &mut ws[jr >> shift];
+        w.force[jr & (b - 1)] -= fl;
+        w.torque[jr & (b - 1)] += Vec3::from(tj.lane(l));
+        touching += 1;
+    }
+    touching
+}
+
+/// [`run_block_x4`] compiled for AVX2 (four lanes per instruction).
+///
+/// # Safety
+///
+/// The CPU must support AVX2 (`is_x86_feature_detected!("avx2")`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+pub(crate) fn run_block_avx2(
+    law: &HertzMindlinJkr,
+    s: &Shared<'_>,
+    base: usize,
+    blk: &mut BlockRows,
+    ws: &mut [MutexGuard<'_, Window<'_>>],
+    shift: u32,
+) -> u32 {
+    run_block_x4(law, s, base, blk, ws, shift)
+}
