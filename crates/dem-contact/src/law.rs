@@ -154,6 +154,22 @@ impl<L: ContactLaw> ContactLaw for [L] {
             l.evaluate(ctx);
         }
     }
+    /// An empty slice is a no-op (the calibration's runs without user
+    /// effects stack one).
+    fn is_noop(&self) -> bool {
+        self.iter().all(|l| l.is_noop())
+    }
+    fn as_standard(&self) -> Option<&crate::HertzMindlinJkr> {
+        let mut found = None;
+        for l in self {
+            match l.as_standard() {
+                Some(s) if found.is_none() => found = Some(s),
+                _ if l.is_noop() => {}
+                _ => return None,
+            }
+        }
+        found
+    }
 }
 
 /// Evaluates `law` for one pair and returns the forces it produced.

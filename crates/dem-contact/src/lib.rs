@@ -18,6 +18,10 @@
 //! A law that acts across a gap says so through [`ContactLaw::max_gap`] and
 //! the engine's broad phase widens its search.
 //!
+//! The built-in stack [`HertzMindlinJkr`] also comes four contacts wide
+//! ([`ContactsX4`], on [`lanes`]): the same operations in the same order
+//! in each lane, so the engine may use it without changing a bit.
+//!
 //! # Conventions
 //!
 //! SI units throughout. The normal points from partner j to particle i, the

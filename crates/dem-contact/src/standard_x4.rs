@@ -395,6 +395,27 @@ mod tests {
     }
 
     #[test]
+    fn stacks_that_are_exactly_the_standard_law_are_recognised() {
+        use crate::{ContactLaw, HertzNormal};
+        let std = HertzMindlinJkr::default();
+        let none: &[&dyn ContactLaw] = &[];
+        let unit: &[&dyn ContactLaw] = &[&()];
+        assert!(std.as_standard().is_some());
+        assert!((std, ()).as_standard().is_some());
+        // The calibration's runs: the model's law and no user effects.
+        assert!((std, none).as_standard().is_some());
+        assert!((std, unit).as_standard().is_some());
+        assert!(((), (std, none)).as_standard().is_some());
+        // Anything that adds forces, or the law twice, is not.
+        let normal: &[&dyn ContactLaw] = &[&HertzNormal];
+        assert!((std, normal).as_standard().is_none());
+        assert!((std, HertzNormal).as_standard().is_none());
+        assert!((std, std).as_standard().is_none());
+        assert!(((), ()).as_standard().is_none());
+        assert!(none.is_noop() && !normal.is_noop());
+    }
+
+    #[test]
     fn configurations_outside_the_kernel_are_refused() {
         let mut law = HertzMindlinJkr::default();
         assert!(law.supports_x4());

@@ -16,6 +16,9 @@
 //! task runs after the tasks of lower colour (block index mod reach + 1)
 //! that share particles with it (see `forces.rs`). Newton's third law is
 //! exact, because j receives the negation of the number i receives.
+//! On CPUs with AVX2 a block's contacts of the standard law are evaluated
+//! four at a time ([`PairKernel`]) and added in the same order: the same
+//! bits.
 //!
 //! # Broad phase
 //!

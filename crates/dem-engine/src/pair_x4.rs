@@ -66,12 +66,12 @@ pub(crate) fn run_block_x4(
             (p.row[l], p.i[l], p.j[l], p.e[l], p.d[l], p.dist2[l]) = (r, i, j, e, d.into(), dist2);
             p.len += 1;
             if p.len == 4 {
-                touching += flush(law, s, blk, &mut p, ws, shift);
+                touching += flush(law, s, base, blk, &mut p, ws, shift);
             }
         }
     }
     if p.len > 0 {
-        touching += flush(law, s, blk, &mut p, ws, shift);
+        touching += flush(law, s, base, blk, &mut p, ws, shift);
     }
     touching
 }
@@ -82,6 +82,7 @@ pub(crate) fn run_block_x4(
 fn flush(
     law: &HertzMindlinJkr,
     s: &Shared<'_>,
+    base: usize,
     blk: &mut BlockRows,
     p: &mut Pending,
     ws: &mut [MutexGuard<'_, Window<'_>>],
@@ -145,7 +146,7 @@ fn flush(
         let r = p.row[l];
         ws[0].force[r] += fl;
         ws[0].torque[r] += Vec3::from(ti.lane(l));
-        let jr = j[l] - (i[l] - r);
+        let jr = j[l] - base;
         let w = &mut ws[jr >> shift];
         w.force[jr & (b - 1)] -= fl;
         w.torque[jr & (b - 1)] += Vec3::from(tj.lane(l));
