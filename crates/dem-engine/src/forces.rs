@@ -231,7 +231,10 @@ pub(crate) fn pair_forces<L: ContactLaw>(
                 #[allow(unsafe_code)]
                 // SAFETY: `four_lane` returns a law only where the CPU has
                 // AVX2, the one requirement of `run_block_avx2`.
-                Some(std) => unsafe { crate::pair_x4::run_block_avx2(std, s, k * b, rows, &mut ws, shift) },
+                Some(law) => {
+                    let inputs = crate::pair_x4::BlockInputs { law, s, base: k * b, shift };
+                    unsafe { crate::pair_x4::run_block_avx2(&inputs, rows, &mut ws) }
+                }
                 _ => run_block(k, rows, &mut ws),
             }
         });

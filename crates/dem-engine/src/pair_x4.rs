@@ -33,17 +33,25 @@ struct Pending {
     dist2: [f64; 4],
 }
 
-/// Runs block `k`'s pairs (as `forces::pair_forces`'s scalar block) and
-/// returns how many interact. `shift` is log₂ of the block size `b`.
+/// What a block's evaluation reads besides its rows and windows.
+pub(crate) struct BlockInputs<'a> {
+    pub law: &'a HertzMindlinJkr,
+    pub s: &'a Shared<'a>,
+    /// The block's first particle.
+    pub base: usize,
+    /// log₂ of the block size.
+    pub shift: u32,
+}
+
+/// Runs the block's pairs (as `forces::pair_forces`'s scalar block does)
+/// and returns how many interact.
 #[inline(always)]
 pub(crate) fn run_block_x4(
-    law: &HertzMindlinJkr,
-    s: &Shared<'_>,
-    base: usize,
+    b: &BlockInputs<'_>,
     blk: &mut BlockRows,
     ws: &mut [MutexGuard<'_, Window<'_>>],
-    shift: u32,
 ) -> u32 {
+    let (s, base) = (b.s, b.base);
     let rows = blk.start.len() - 1;
     let mut touching = 0u32;
     let mut p = Pending::default();
@@ -66,12 +74,12 @@ pub(crate) fn run_block_x4(
             (p.row[l], p.i[l], p.j[l], p.e[l], p.d[l], p.dist2[l]) = (r, i, j, e, d.into(), dist2);
             p.len += 1;
             if p.len == 4 {
-                touching += flush(law, s, base, blk, &mut p, ws, shift);
+                touching += flush(b, blk, &mut p, ws);
             }
         }
     }
     if p.len > 0 {
-        touching += flush(law, s, base, blk, &mut p, ws, shift);
+        touching += flush(b, blk, &mut p, ws);
     }
     touching
 }
@@ -80,14 +88,12 @@ pub(crate) fn run_block_x4(
 /// dropped), stores their histories and adds their forces in order.
 #[inline(always)]
 fn flush(
-    law: &HertzMindlinJkr,
-    s: &Shared<'_>,
-    base: usize,
+    b: &BlockInputs<'_>,
     blk: &mut BlockRows,
     p: &mut Pending,
     ws: &mut [MutexGuard<'_, Window<'_>>],
-    shift: u32,
 ) -> u32 {
+    let (s, base, shift) = (b.s, b.base, b.shift);
     let n = p.len;
     p.len = 0;
     let lane = |l: usize| if l < n { l } else { 0 };
@@ -122,13 +128,13 @@ fn flush(
         contact_radius: F4(states.map(|st| st.contact_radius)),
         flags: states.map(|st| st.flags),
     };
-    let out = law.evaluate_x4(&c, s.dt);
+    let out = b.law.evaluate_x4(&c, s.dt);
     // ContactForces::force (no extra force) and the tangential moments.
     let f = normal * out.normal_total + out.tangential + V4::zero();
     let m = normal.cross(f);
     let ti = out.torque_i - m * ai;
     let tj = out.torque_j - m * aj;
-    let b = 1usize << shift;
+    let size = 1usize << shift;
     let mut touching = 0;
     for l in 0..n {
         let e = p.e[l];
@@ -148,8 +154,8 @@ fn flush(
         ws[0].torque[r] += Vec3::from(ti.lane(l));
         let jr = j[l] - base;
         let w = &mut ws[jr >> shift];
-        w.force[jr & (b - 1)] -= fl;
-        w.torque[jr & (b - 1)] += Vec3::from(tj.lane(l));
+        w.force[jr & (size - 1)] -= fl;
+        w.torque[jr & (size - 1)] += Vec3::from(tj.lane(l));
         touching += 1;
     }
     touching
@@ -163,12 +169,9 @@ fn flush(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub(crate) fn run_block_avx2(
-    law: &HertzMindlinJkr,
-    s: &Shared<'_>,
-    base: usize,
+    b: &BlockInputs<'_>,
     blk: &mut BlockRows,
     ws: &mut [MutexGuard<'_, Window<'_>>],
-    shift: u32,
 ) -> u32 {
-    run_block_x4(law, s, base, blk, ws, shift)
+    run_block_x4(b, blk, ws)
 }
