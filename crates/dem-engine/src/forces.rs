@@ -80,6 +80,16 @@ fn pair_kernel<L: ContactLaw, H: HistorySlot>(
     contact_kernel(law, s, i, other, || (s.vel[j], s.omega[j]), slot)
 }
 
+/// Whether partners of these radii and materials at squared distance
+/// `dist2` interact: within their radii and the law's gap, and apart.
+#[inline(always)]
+pub(crate) fn in_reach(s: &Shared<'_>, (ri, mi): (f64, u16), (rj, mj): (f64, u16), dist2: f64) -> bool {
+    let cut = ri + rj + s.matrix.gap(mi, mj);
+    // Written as the complement so that a NaN distance counts as in reach
+    // (and fails the finiteness checks downstream), as it always did.
+    !(dist2 >= cut * cut || dist2 == 0.0)
+}
+
 /// The contact of particle i with `o`, whose velocity and angular
 /// velocity `motion` gives (read only when they touch).
 #[inline(always)]
@@ -94,9 +104,8 @@ pub(crate) fn contact_kernel<L: ContactLaw, H: HistorySlot>(
     let d = o.d;
     let (ri, rj) = (s.radius[i], o.radius);
     let (mi, mj) = (s.material[i], o.material);
-    let cut = ri + rj + s.matrix.gap(mi, mj);
     let dist2 = d.norm_squared();
-    if dist2 >= cut * cut || dist2 == 0.0 {
+    if !in_reach(s, (ri, mi), (rj, mj), dist2) {
         // Most neighbours are not in contact: write only when there is
         // history to forget (saves dirtying a cache line per pair).
         if !slot.is_clear() {

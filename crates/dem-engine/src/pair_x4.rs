@@ -16,7 +16,7 @@ use std::sync::MutexGuard;
 use dem_contact::lanes::{F4, V4};
 use dem_contact::{ContactsX4, HertzMindlinJkr, Vec3};
 
-use crate::forces::{Shared, Window};
+use crate::forces::{in_reach, Shared, Window};
 use crate::neighbor::{to_f64, BlockRows, HistorySlot, PairState};
 
 /// Pairs in reach waiting for a batch.
@@ -61,9 +61,8 @@ pub(crate) fn run_block_x4(
         for e in blk.start[r] as usize..blk.start[r + 1] as usize {
             let j = blk.partner(i, e);
             let d = s.domain.delta(&s.pos[i], &s.pos[j]);
-            let cut = ri + s.radius[j] + s.matrix.gap(mi, s.material[j]);
             let dist2 = d.norm_squared();
-            if dist2 >= cut * cut || dist2 == 0.0 {
+            if !in_reach(s, (ri, mi), (s.radius[j], s.material[j]), dist2) {
                 let mut slot = blk.slot(e);
                 if !slot.is_clear() {
                     slot.clear();
