@@ -59,6 +59,22 @@ impl ContactLaw for () {
     fn evaluate(&self, _ctx: &mut ContactContext<'_>) {}
 }
 
+/// The standard law of a stack whose members are it once and no-ops
+/// otherwise (each member as its `as_standard` and `is_noop`).
+fn only_standard<'a>(
+    members: impl IntoIterator<Item = (Option<&'a crate::HertzMindlinJkr>, bool)>,
+) -> Option<&'a crate::HertzMindlinJkr> {
+    let mut found = None;
+    for (standard, noop) in members {
+        match standard {
+            Some(l) if found.is_none() => found = Some(l),
+            _ if noop => {}
+            _ => return None,
+        }
+    }
+    found
+}
+
 macro_rules! tuple_law {
     ($($name:ident),+) => {
         impl<$($name: ContactLaw),+> ContactLaw for ($($name,)+) {
@@ -92,19 +108,9 @@ macro_rules! tuple_law {
             }
 
             fn as_standard(&self) -> Option<&crate::HertzMindlinJkr> {
-                // Exactly one member is the standard law, the others no-ops.
                 #[allow(non_snake_case)]
                 let ($($name,)+) = self;
-                let mut found = None;
-                let mut others = 0usize;
-                $(
-                    match $name.as_standard() {
-                        Some(l) if found.is_none() => found = Some(l),
-                        _ if $name.is_noop() => {}
-                        _ => others += 1,
-                    }
-                )+
-                found.filter(|_| others == 0)
+                only_standard([$( ($name.as_standard(), $name.is_noop()) ),+])
             }
         }
     };
@@ -160,15 +166,7 @@ impl<L: ContactLaw> ContactLaw for [L] {
         self.iter().all(|l| l.is_noop())
     }
     fn as_standard(&self) -> Option<&crate::HertzMindlinJkr> {
-        let mut found = None;
-        for l in self {
-            match l.as_standard() {
-                Some(s) if found.is_none() => found = Some(s),
-                _ if l.is_noop() => {}
-                _ => return None,
-            }
-        }
-        found
+        only_standard(self.iter().map(|l| (l.as_standard(), l.is_noop())))
     }
 }
 

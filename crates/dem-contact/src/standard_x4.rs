@@ -138,16 +138,24 @@ impl HertzMindlinJkr {
         } else {
             (zero, zero, zero)
         };
-        let (bonded, flags, a_j, f_j, repulsive, damp_j) = if (!hertz).any() {
-            self.jkr_x4(c, hertz, r, m_eff, vn, [e, df, jc])
+        let j = if (!hertz).any() {
+            jkr_x4(c, hertz, r, m_eff, vn, [e, df, jc])
         } else {
-            (M4::splat(false), c.flags, zero, zero, zero, zero)
+            JkrLanes {
+                bonded: M4::splat(false),
+                flags: c.flags,
+                a: zero,
+                elastic: zero,
+                repulsive: zero,
+                damping: zero,
+            }
         };
+        let (bonded, flags) = (j.bonded, j.flags);
 
-        let elastic = hertz.select(zero + f_h, f_j);
-        let damping = hertz.select(zero + damp_h, damp_j);
-        let load = hertz.select(zero + f_h, repulsive);
-        let a = hertz.select(a_h, a_j);
+        let elastic = hertz.select(zero + f_h, j.elastic);
+        let damping = hertz.select(zero + damp_h, j.damping);
+        let load = hertz.select(zero + f_h, j.repulsive);
+        let a = hertz.select(a_h, j.a);
         let interacting = (hertz & delta.gt(zero)) | bonded;
 
         // MindlinTangential.
@@ -207,82 +215,87 @@ impl HertzMindlinJkr {
             flags,
         }
     }
+}
 
-    /// The JKR lanes of [`Self::evaluate_x4`] (`Jkr::evaluate` with
-    /// `contact_radius_near`): bonded, the flags after the step, the
-    /// contact radius, the elastic force, its repulsive part and the
-    /// damping. `[e, df, jc]` are the lanes' E*, damping factor and JKR `c`.
-    #[inline(always)]
-    #[allow(clippy::type_complexity)]
-    fn jkr_x4(
-        &self,
-        c: &ContactsX4<'_>,
-        hertz: M4,
-        r: F4,
-        m_eff: F4,
-        vn: F4,
-        [e, df, jc]: [F4; 3],
-    ) -> (M4, [u32; 4], F4, F4, F4, F4) {
-        let zero = F4::splat(0.0);
-        let k = F4::splat;
-        let delta = c.overlap;
-        // JKR lanes: bonded from the overlap and the flag.
-        let flagged = M4::from_bools(c.flags.map(|f| f & FLAG_JKR_BONDED != 0));
-        let in_gap = delta.lt(zero);
-        let mut break_off = zero;
-        for l in 0..4 {
-            if !hertz.get(l) && in_gap.get(l) && flagged.get(l) {
-                break_off.0[l] = break_off_overlap(c.pair[l], r.0[l]);
-            }
-        }
-        let bonded = !hertz & (delta.ge(zero) | (flagged & delta.ge(break_off)));
-        let mut flags = c.flags;
-        for l in 0..4 {
-            if !hertz.get(l) {
-                if bonded.get(l) {
-                    flags[l] |= FLAG_JKR_BONDED;
-                } else {
-                    flags[l] &= !FLAG_JKR_BONDED;
-                }
-            }
-        }
+/// The JKR lanes' part of [`HertzMindlinJkr::evaluate_x4`].
+struct JkrLanes {
+    /// Bonded (the others do not interact).
+    bonded: M4,
+    /// The flags after the step.
+    flags: [u32; 4],
+    /// Contact radius (m).
+    a: F4,
+    /// Elastic normal force (N).
+    elastic: F4,
+    /// Its repulsive part, the friction load (N).
+    repulsive: F4,
+    /// Normal damping force (N).
+    damping: F4,
+}
 
-        // The contact radius: Newton from the last step's radius
-        // (`contact_radius_near`), lanes frozen once they stop.
-        let guess = c.contact_radius;
-        let rc = r * jc;
-        let rd = r * delta;
-        let mut t = guess.sqrt();
-        let mut live = bonded & guess.gt(zero);
-        let mut done = M4::splat(false);
-        for _ in 0..NEWTON_STEPS {
-            if !live.any() {
-                break;
-            }
-            let t3 = t * t * t;
-            live = live & !(k(2.0) * t3).lt(rc);
-            let step = (t3 * t - rc * t - rd) / (k(4.0) * t3 - rc);
-            t = t.or_where(live, t - step);
-            let conv = live & step.abs().le(k(1e-8) * t);
-            done = done | conv;
-            live = live & !conv;
+/// `Jkr::evaluate` with `contact_radius_near` for the lanes that are not
+/// `hertz`; `[e, df, jc]` are the lanes' E*, damping factor and JKR `c`.
+#[inline(always)]
+fn jkr_x4(c: &ContactsX4<'_>, hertz: M4, r: F4, m_eff: F4, vn: F4, [e, df, jc]: [F4; 3]) -> JkrLanes {
+    let zero = F4::splat(0.0);
+    let k = F4::splat;
+    let delta = c.overlap;
+    // JKR lanes: bonded from the overlap and the flag.
+    let flagged = M4::from_bools(c.flags.map(|f| f & FLAG_JKR_BONDED != 0));
+    let in_gap = delta.lt(zero);
+    let mut break_off = zero;
+    for l in 0..4 {
+        if !hertz.get(l) && in_gap.get(l) && flagged.get(l) {
+            break_off.0[l] = break_off_overlap(c.pair[l], r.0[l]);
         }
-        let mut a_j = t * t;
-        let mut sqrt_a = t;
-        for l in 0..4 {
-            if bonded.get(l) && !done.get(l) {
-                let (a, s) = contact_radius_near(c.pair[l], r.0[l], delta.0[l], guess.0[l]);
-                a_j.0[l] = a;
-                sqrt_a.0[l] = s;
-            }
-        }
-        let repulsive = k(4.0) * e * a_j * a_j * a_j / (k(3.0) * r);
-        let f_j = repulsive - k(2.0) * e * jc * a_j * sqrt_a;
-        let sn_j = k(2.0) * e * a_j;
-        let damp_j = -df * (sn_j * m_eff).sqrt() * vn;
-
-        (bonded, flags, a_j, f_j, repulsive, damp_j)
     }
+    let bonded = !hertz & (delta.ge(zero) | (flagged & delta.ge(break_off)));
+    let mut flags = c.flags;
+    for l in 0..4 {
+        if !hertz.get(l) {
+            if bonded.get(l) {
+                flags[l] |= FLAG_JKR_BONDED;
+            } else {
+                flags[l] &= !FLAG_JKR_BONDED;
+            }
+        }
+    }
+
+    // The contact radius: Newton from the last step's radius
+    // (`contact_radius_near`), lanes frozen once they stop.
+    let guess = c.contact_radius;
+    let rc = r * jc;
+    let rd = r * delta;
+    let mut t = guess.sqrt();
+    let mut live = bonded & guess.gt(zero);
+    let mut done = M4::splat(false);
+    for _ in 0..NEWTON_STEPS {
+        if !live.any() {
+            break;
+        }
+        let t3 = t * t * t;
+        live = live & !(k(2.0) * t3).lt(rc);
+        let step = (t3 * t - rc * t - rd) / (k(4.0) * t3 - rc);
+        t = t.or_where(live, t - step);
+        let conv = live & step.abs().le(k(1e-8) * t);
+        done = done | conv;
+        live = live & !conv;
+    }
+    let mut a_j = t * t;
+    let mut sqrt_a = t;
+    for l in 0..4 {
+        if bonded.get(l) && !done.get(l) {
+            let (a, s) = contact_radius_near(c.pair[l], r.0[l], delta.0[l], guess.0[l]);
+            a_j.0[l] = a;
+            sqrt_a.0[l] = s;
+        }
+    }
+    let repulsive = k(4.0) * e * a_j * a_j * a_j / (k(3.0) * r);
+    let f_j = repulsive - k(2.0) * e * jc * a_j * sqrt_a;
+    let sn_j = k(2.0) * e * a_j;
+    let damp_j = -df * (sn_j * m_eff).sqrt() * vn;
+
+    JkrLanes { bonded, flags, a: a_j, elastic: f_j, repulsive, damping: damp_j }
 }
 
 #[cfg(test)]

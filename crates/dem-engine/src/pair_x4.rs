@@ -25,7 +25,6 @@ struct Pending {
     len: usize,
     /// Local row (i − base).
     row: [usize; 4],
-    i: [usize; 4],
     j: [usize; 4],
     /// Neighbour entry.
     e: [usize; 4],
@@ -70,7 +69,7 @@ pub(crate) fn run_block_x4(
                 continue;
             }
             let l = p.len;
-            (p.row[l], p.i[l], p.j[l], p.e[l], p.d[l], p.dist2[l]) = (r, i, j, e, d.into(), dist2);
+            (p.row[l], p.j[l], p.e[l], p.d[l], p.dist2[l]) = (r, j, e, d.into(), dist2);
             p.len += 1;
             if p.len == 4 {
                 touching += flush(b, blk, &mut p, ws);
@@ -83,8 +82,20 @@ pub(crate) fn run_block_x4(
     touching
 }
 
-/// Evaluates the pending pairs (lanes past `p.len` repeat lane 0 and are
-/// dropped), stores their histories and adds their forces in order.
+/// Four lanes gathered by index.
+#[inline(always)]
+fn f4(x: impl Fn(usize) -> f64) -> F4 {
+    F4(std::array::from_fn(x))
+}
+
+/// Four vectors gathered by index.
+#[inline(always)]
+fn v4(x: impl Fn(usize) -> Vec3) -> V4 {
+    V4::from_lanes(std::array::from_fn(|l| x(l).into()))
+}
+
+/// Evaluates the pending pairs (lanes past `p.len` are filled with lane 0
+/// and dropped), stores their histories and adds their forces in order.
 #[inline(always)]
 fn flush(
     b: &BlockInputs<'_>,
@@ -95,32 +106,33 @@ fn flush(
     let (s, base, shift) = (b.s, b.base, b.shift);
     let n = p.len;
     p.len = 0;
-    let lane = |l: usize| if l < n { l } else { 0 };
-    let f4 = |x: &dyn Fn(usize) -> f64| F4(std::array::from_fn(|l| x(lane(l))));
-    let v4 = |x: &dyn Fn(usize) -> Vec3| V4::from_lanes(std::array::from_fn(|l| x(lane(l)).into()));
-    let (i, j) = (p.i, p.j);
-    let ri = f4(&|l| s.radius[i[l]]);
-    let rj = f4(&|l| s.radius[j[l]]);
+    for l in n..4 {
+        (p.row[l], p.j[l], p.e[l], p.d[l], p.dist2[l]) = (p.row[0], p.j[0], p.e[0], p.d[0], p.dist2[0]);
+    }
+    let i: [usize; 4] = p.row.map(|r| base + r);
+    let j = p.j;
+    let ri = f4(|l| s.radius[i[l]]);
+    let rj = f4(|l| s.radius[j[l]]);
     // contact_kernel's geometry, lane by lane.
-    let dist = f4(&|l| p.dist2[l]).sqrt();
-    let normal = V4::from_lanes(std::array::from_fn(|l| p.d[lane(l)])) / dist;
+    let dist = F4(p.dist2).sqrt();
+    let normal = V4::from_lanes(p.d) / dist;
     let delta = ri + rj - dist;
     let half = F4::splat(0.5);
     let (ai, aj) = (ri - half * delta, rj - half * delta);
-    let vi = v4(&|l| s.vel[i[l]]);
-    let vj = v4(&|l| s.vel[j[l]]);
-    let wi = v4(&|l| s.omega[i[l]]);
-    let wj = v4(&|l| s.omega[j[l]]);
+    let vi = v4(|l| s.vel[i[l]]);
+    let vj = v4(|l| s.vel[j[l]]);
+    let wi = v4(|l| s.omega[i[l]]);
+    let wj = v4(|l| s.omega[j[l]]);
     let v_rel = vi - vj - (wi * ai + wj * aj).cross(normal);
-    let states: [PairState; 4] = std::array::from_fn(|l| blk.state[p.e[lane(l)]]);
+    let states: [PairState; 4] = p.e.map(|e| blk.state[e]);
     let c = ContactsX4 {
-        pair: std::array::from_fn(|l| s.matrix.get(s.material[i[lane(l)]], s.material[j[lane(l)]])),
+        pair: std::array::from_fn(|l| s.matrix.get(s.material[i[l]], s.material[j[l]])),
         overlap: delta,
         normal,
         radius_i: ri,
         radius_j: rj,
-        mass_i: f4(&|l| s.mass[i[l]]),
-        mass_j: f4(&|l| s.mass[j[l]]),
+        mass_i: f4(|l| s.mass[i[l]]),
+        mass_j: f4(|l| s.mass[j[l]]),
         v_rel,
         omega_rel: wi - wj,
         tangential: V4::from_lanes(states.map(|st| to_f64(&st.tangential).into())),
