@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use discovery::synth::Plan;
 use discovery::{
     report, ClosedForm, DiagnoseOptions, DiscoverOptions, Engine, FitOptions, MeasurementSet, ModelSpec,
-    Noise, Registry, Simulator,
+    Noise, ProposeOptions, Registry, Simulator,
 };
 
 use crate::calibrate::Bar;
@@ -79,6 +79,34 @@ pub struct ModelData {
     alpha: f64,
     #[command(flatten)]
     common: Common,
+}
+
+/// Arguments of `discover`.
+#[derive(Args)]
+pub struct DiscoverArgs {
+    #[command(flatten)]
+    inner: ModelData,
+    /// Evidence margin for rival forms (AIC units): forms within it of the
+    /// best are reported as not distinguishable.
+    #[arg(long, default_value_t = 2.0)]
+    rival_margin: f64,
+    /// Skip the rival search (and so the proposals).
+    #[arg(long)]
+    no_rivals: bool,
+    /// Relative uncertainty with which you would measure a proposed
+    /// experiment (one standard deviation).
+    #[arg(long, default_value_t = 0.03)]
+    proposal_relative: f64,
+    /// Uncertainty of a proposed angle measurement (deg).
+    #[arg(long, default_value_t = 1.0)]
+    proposal_angle_deg: f64,
+    /// Candidate experiments to propose from (a plan file, as `synth`
+    /// takes); default: the catalogue built from the measurement set.
+    #[arg(long)]
+    proposals: Option<PathBuf>,
+    /// How many experiments to propose.
+    #[arg(long, default_value_t = 3)]
+    proposal_top: usize,
 }
 
 /// Arguments of `diagnose`.
@@ -208,15 +236,35 @@ pub fn diagnose(a: Diagnose) -> anyhow::Result<()> {
     })
 }
 
-pub fn discover(a: ModelData) -> anyhow::Result<()> {
+pub fn discover(args: DiscoverArgs) -> anyhow::Result<()> {
+    let a = &args.inner;
     with_simulator(&a.common, |sim, reg, seeds| {
         let (m, d) = load(&a.model, &a.data, reg)?;
+        let candidates = match &args.proposals {
+            Some(p) => {
+                let plan: Plan = calibration::read_json(p)?;
+                plan.validate(&p.display().to_string())?;
+                plan.experiments
+            }
+            None => Vec::new(),
+        };
         let opts = DiscoverOptions {
             fit: a.common.fit_options(seeds),
             diagnose: DiagnoseOptions {
                 alpha: a.alpha,
                 refit: a.common.fit_options(seeds),
                 ..Default::default()
+            },
+            rivals: !args.no_rivals,
+            rival_margin: args.rival_margin,
+            propose: ProposeOptions {
+                uncertainty: Noise {
+                    relative: args.proposal_relative,
+                    angle_deg: args.proposal_angle_deg,
+                    ..Noise::default()
+                },
+                candidates,
+                top: args.proposal_top,
             },
             ..Default::default()
         };
@@ -228,15 +276,31 @@ pub fn discover(a: ModelData) -> anyhow::Result<()> {
                 s.effects.join(", "),
                 c.chi2_per_dof,
                 c.p_value,
-                match (&s.added, s.restarted) {
-                    (Some(e), _) => format!(" → add {e}"),
-                    (None, true) => " → refit from a better start".into(),
-                    (None, false) => String::new(),
+                match (&s.added, &s.removed, &s.adopted, s.restarted) {
+                    (Some(e), _, _, _) => format!(" → add {e}"),
+                    (_, Some(e), _, _) => format!(" → remove {e}"),
+                    (_, _, Some(f), _) => format!(" → adopt the rival {f}"),
+                    (_, _, _, true) => " → refit from a better start".into(),
+                    _ => String::new(),
                 }
             );
-            println!("  {}", s.diagnosis.summary);
+            println!("  {}", s.summary());
         }
         println!("stopped: {}", r.stopped);
+        for t in &r.presence {
+            println!("presence of {}: χ² rises by {:.2} without it ({:.1}σ)", t.effect, t.statistic, t.sigma);
+        }
+        if let Some(rv) = &r.rivals {
+            println!("{}", rv.conclusion);
+        }
+        for p in &r.proposals {
+            println!(
+                "proposed: {} ({}), separates the rivals by {:.1}σ",
+                p.experiment.name,
+                p.experiment.scenario.name(),
+                p.sigma
+            );
+        }
         print_files(&report::write_discover(&d, &r, &a.out)?);
         Ok(())
     })

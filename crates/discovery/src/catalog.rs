@@ -6,7 +6,9 @@
 use serde::{Deserialize, Serialize};
 
 /// The virtual test an experiment corresponds to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ScenarioKind {
     /// Lateral-wall collapse (angle of repose).

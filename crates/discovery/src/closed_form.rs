@@ -15,6 +15,12 @@
 //! * JKR (γ) adds a cohesion that grows with the normal stress,
 //!   c_J = 6 kPa·γ·(σ/100 kPa)^{1/2}, so it is weak in a heap and strong
 //!   in the shear box, and a little friction (0.04γ);
+//! * EEPA (Δγ) adds a cohesion c_E = 2 kPa·Δγ·(σ/100 kPa)^{1/3}: its
+//!   pull-off grows as √(R δ_max) with the largest overlap, and a Hertz
+//!   overlap as σ^{2/3}; so it bends the shear box's yield line less than
+//!   JKR's √σ and is relatively stronger in a heap; its contacts are
+//!   plastic at `eepa_plasticity_ratio` whenever it is on (a step at its
+//!   off value, as on the engine);
 //! * a liquid bridge (v) adds a cohesion independent of stress,
 //!   c_B = 3 kPa·(v/0.02)/(1 + v/0.02), strong in a heap (steep convex
 //!   crest, short run-out) as well as in the shear box;
@@ -44,7 +50,7 @@ use crate::measurement::{Experiment, Measured};
 use crate::model_spec::ParamSet;
 
 /// The scatter of the surrogate's "simulations" (one standard deviation).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ClosedFormScatter {
     /// Angles (deg). Default: 0.4.
@@ -60,7 +66,7 @@ impl Default for ClosedFormScatter {
 }
 
 /// The surrogate.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ClosedForm {
     /// Seed-to-seed scatter.
@@ -73,6 +79,7 @@ struct Bulk {
     tan_heap: f64,
     c_bridge: f64,
     gamma: f64,
+    eepa: f64,
     wall: f64,
     packing: f64,
     plastic: f64,
@@ -91,7 +98,10 @@ impl Bulk {
         let mr = g("rolling_friction").max(0.0);
         let v = g("bridge_volume_ratio").max(0.0) / 0.02;
         let gamma = g("surface_energy").max(0.0);
-        let plastic = g("plasticity_ratio").max(0.0);
+        let eepa = g("eepa_surface_energy").max(0.0);
+        // EEPA's contacts are plastic whenever its adhesion is on.
+        let plastic = g("plasticity_ratio").max(0.0)
+            + if eepa > 0.0 { p.get("eepa_plasticity_ratio").copied().unwrap_or(0.5) } else { 0.0 };
         let spread = g("radius_spread").max(0.0);
         let common = 0.3 + 0.5 * mu / (1.0 + mu) + 0.04 * gamma;
         Self {
@@ -100,6 +110,7 @@ impl Bulk {
             tan_heap: common + 1.2 * mr / (1.0 + 3.0 * mr),
             c_bridge: 3000.0 * v / (1.0 + v) * g("bridge_surface_tension") / 0.072,
             gamma,
+            eepa,
             wall: g("wall_friction_offset"),
             packing: 0.6 + 0.12 * spread,
             plastic,
@@ -111,7 +122,8 @@ impl Bulk {
     }
 
     fn cohesion(&self, sigma: f64) -> f64 {
-        self.c_bridge + 6000.0 * self.gamma * (sigma.max(0.0) / 1e5).sqrt()
+        let s = sigma.max(0.0) / 1e5;
+        self.c_bridge + 6000.0 * self.gamma * s.sqrt() + 2000.0 * self.eepa * s.cbrt()
     }
 
     fn shear_peak(&self, sigma: f64) -> f64 {

@@ -12,7 +12,7 @@ use crate::model_spec::ModelSpec;
 use crate::simulate::{predict, Prediction, Simulator};
 
 /// One observation compared.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Residual {
     /// "experiment / observable [@ station]".
     pub label: String,
@@ -45,7 +45,7 @@ pub struct Residual {
 }
 
 /// The whole comparison.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Comparison {
     /// What simulated.
     pub simulator: String,

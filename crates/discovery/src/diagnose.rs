@@ -43,7 +43,7 @@ use crate::model_spec::ParamSet;
 use crate::simulate::{predict, Prediction, Simulator};
 
 /// Options of [`diagnose`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DiagnoseOptions {
     /// Family-wise significance level. Default: 0.05.
@@ -66,7 +66,7 @@ impl Default for DiagnoseOptions {
 }
 
 /// The test of one candidate.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct CandidateTest {
     /// The effect.
     pub effect: EffectInfo,
@@ -102,7 +102,7 @@ pub struct CandidateTest {
 }
 
 /// The outcome.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Diagnosis {
     /// χ² of the fitted model.
     pub chi2: f64,
@@ -173,6 +173,11 @@ pub fn diagnose(
             if !opts.candidates.is_empty() {
                 skipped.push(name);
             }
+            continue;
+        }
+        // A candidate that replaces an effect of the model is not an
+        // addition: the rival search weighs it as a swap.
+        if e.conflict(&base.model.effects).is_some() {
             continue;
         }
         candidates.push(e);
@@ -465,8 +470,8 @@ mod tests {
     }
 
     /// The sentence for a person says "lowers" only when the refit did:
-    /// session 15's smooth-wall run refitted to χ² 62.4 from a base of
-    /// 54.8 (against the offset's range bound) and was told "lowers".
+    /// an engine smooth-wall run refitted to χ² 62.4 from a base of 54.8
+    /// (against the offset's range bound) and must not be told "lowers".
     #[test]
     fn the_summary_says_whether_the_refit_lowered_the_misfit() {
         let effect =
@@ -499,7 +504,7 @@ mod tests {
         assert!(s.contains("to about 45.5 (linearised)"), "{s}");
     }
 
-    /// The engine's hidden-JKR runs at `test` fidelity (session 14). Round
+    /// The engine's hidden-JKR runs at `test` fidelity. Round
     /// 1 of the first: the base fit (friction and surface energy) at
     /// χ² = 14.4; the polydispersity refit reached 3.6 with a spread of
     /// 0.0047 ± 0.0085 (the base model at a better point), wall friction

@@ -3,8 +3,10 @@
 //!
 //! Built in: rolling resistance, JKR cohesion, particle-wall friction
 //! distinct from particle-particle friction, size polydispersity, a
-//! capillary liquid bridge and plastic unloading (all in `dem-contact` /
-//! `scenarios::SoilModel`). A user adds an effect written in their own
+//! capillary liquid bridge, plastic unloading and EEPA adhesion (all in
+//! `dem-contact` / `scenarios::SoilModel`). An effect that replaces others
+//! says so (`EffectInfo::excludes`: EEPA replaces JKR and plastic
+//! unloading); the search never combines them. A user adds an effect written in their own
 //! crate by implementing [`UserEffect`] and registering it in a
 //! [`Registry`] (`docs/tutorial-user-effect.md`).
 
@@ -25,11 +27,18 @@ pub const BASE_PARAMETERS: &[(&str, f64, &str)] = &[
 ];
 
 /// Fixed settings of the built-in effects (not candidates' parameters).
-pub const SETTINGS: &[(&str, f64, &str)] =
-    &[("bridge_surface_tension", 0.072, "N/m"), ("bridge_contact_angle", 0.0, "rad")];
+pub const SETTINGS: &[(&str, f64, &str)] = &[
+    ("bridge_surface_tension", 0.072, "N/m"),
+    ("bridge_contact_angle", 0.0, "rad"),
+    // EEPA's plasticity ratio, switched on with its surface energy: EEPA's
+    // adhesion needs a plastic contact (at λ_p = 0 its unloading branch
+    // never pulls), so the candidate steps at its off value from an
+    // elastic contact to a plastic one with a pull-off growing from zero.
+    ("eepa_plasticity_ratio", 0.5, ""),
+];
 
 /// One effect: its name, its parameter and how `diagnose` probes it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct EffectInfo {
     /// Name used in model files ("capillary_bridge").
     pub name: String,
@@ -46,6 +55,17 @@ pub struct EffectInfo {
     pub two_sided: bool,
     /// What the effect is, for people.
     pub about: String,
+    /// Effects it cannot be combined with (it replaces them). Default:
+    /// none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub excludes: Vec<String>,
+}
+
+impl EffectInfo {
+    /// The effect of `effects` this one cannot be combined with, if any.
+    pub fn conflict<'a>(&self, effects: &'a [String]) -> Option<&'a String> {
+        effects.iter().find(|e| self.excludes.contains(e))
+    }
 }
 
 fn info(
@@ -65,6 +85,7 @@ fn info(
         range,
         two_sided,
         about: about.into(),
+        excludes: Vec::new(),
     }
 }
 
@@ -110,7 +131,7 @@ pub fn builtin_effects() -> Vec<EffectInfo> {
             // Not to 0.5, where scenarios::SoilModel stops: the `test`
             // slice, 25 mm across its periodic width, must be three
             // interaction ranges wide, and radii up to 1.5r make the range
-            // 8.4 mm (a fit's design reached it, session 13).
+            // 8.4 mm (a fit's design has reached it).
             (0.0, 0.4),
             false,
             "particle radii uniform in r(1 ± spread)",
@@ -133,6 +154,20 @@ pub fn builtin_effects() -> Vec<EffectInfo> {
             false,
             "plastic unloading of the Hertz contact (plasticity ratio, e = √(1 − λp))",
         ),
+        EffectInfo {
+            excludes: vec!["jkr".into(), "plasticity".into()],
+            ..info(
+                "eepa",
+                "eepa_surface_energy",
+                "J/m^2",
+                1.0,
+                (0.0, 10.0),
+                false,
+                "EEPA adhesion (Thakur et al. 2014): the pull-off grows with the largest overlap (stress-history \
+                 dependent cohesion); replaces JKR and plastic unloading (its own plasticity ratio: the setting \
+                 eepa_plasticity_ratio)",
+            )
+        },
     ]
 }
 
@@ -170,10 +205,20 @@ impl Registry {
         self
     }
 
-    /// Every effect, built-ins first.
+    /// Every effect, built-ins first. Exclusion is mutual: an effect that
+    /// another excludes excludes it too, whichever of the two declared it.
     pub fn effects(&self) -> Vec<EffectInfo> {
         let mut v = builtin_effects();
         v.extend(self.user.values().map(|u| u.info()));
+        let declared: Vec<(String, Vec<String>)> =
+            v.iter().map(|e| (e.name.clone(), e.excludes.clone())).collect();
+        for e in &mut v {
+            for (other, excludes) in &declared {
+                if excludes.contains(&e.name) && !e.excludes.contains(other) {
+                    e.excludes.push(other.clone());
+                }
+            }
+        }
         v
     }
 

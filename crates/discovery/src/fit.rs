@@ -39,7 +39,7 @@ use crate::refine::{refine, Residuals};
 use crate::simulate::{predict, Prediction, Simulator};
 
 /// Options of [`fit`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FitOptions {
     /// Replicate seeds at every point. Default: 1, 2, 3.
@@ -88,7 +88,7 @@ impl Default for FitOptions {
 }
 
 /// A fitted free parameter.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct FittedParameter {
     /// Name.
     pub parameter: String,
@@ -111,7 +111,7 @@ pub struct FittedParameter {
 }
 
 /// What the data can and cannot pin.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Identifiability {
     /// Singular values of the whitened Jacobian (per unit of each scaled
     /// parameter), largest first.
@@ -132,7 +132,7 @@ pub struct Identifiability {
 }
 
 /// χ² rise at the ends of a ±2 se interval.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct IntervalCheck {
     /// The parameter.
     pub parameter: String,
@@ -150,7 +150,7 @@ pub struct IntervalCheck {
 }
 
 /// The result of a fit.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct FitReport {
     /// The model with its free parameters at the fitted values.
     pub model: ModelSpec,
@@ -555,7 +555,22 @@ pub fn fit(
         for k in 0..a.nrows() {
             a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
         }
-        let Some(delta) = a.lu().solve(&(-&g)) else { break };
+        // A parameter on a bound that the gradient pushes outward stays
+        // there for this step (the active set of a bounded Levenberg-
+        // Marquardt): clamping its share of a joint step afterwards would
+        // spoil the others' and stall the fit on the bound.
+        let mut rhs = -&g;
+        for k in 0..u.len() {
+            if (u[k] <= 0.0 && g[k] > 0.0) || (u[k] >= 1.0 && g[k] < 0.0) {
+                for m in 0..u.len() {
+                    a[(k, m)] = 0.0;
+                    a[(m, k)] = 0.0;
+                }
+                a[(k, k)] = 1.0;
+                rhs[k] = 0.0;
+            }
+        }
+        let Some(delta) = a.lu().solve(&rhs) else { break };
         let trial: Vec<f64> = u.iter().zip(delta.iter()).map(|(a, d)| (a + d).clamp(0.0, 1.0)).collect();
         let moved = trial.iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         if moved < 1e-9 {

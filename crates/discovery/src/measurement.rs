@@ -15,7 +15,7 @@ use crate::catalog::{self, ScenarioKind, Shape};
 use crate::error::{invalid, DiscoveryError};
 
 /// A set of experiments on one soil.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MeasurementSet {
     /// What these measurements are and where they come from (a paper, a
@@ -26,7 +26,7 @@ pub struct MeasurementSet {
 }
 
 /// One experiment: a scenario run under stated conditions.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Experiment {
     /// A unique name ("repose", "shear-duchang").
@@ -44,7 +44,7 @@ pub struct Experiment {
 
 /// The conditions of an experiment. Those marked "applied" set the
 /// simulated scenario's config; the others are recorded with the data.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Conditions {
     /// Shear and wall friction: the normal stresses of the tests;
@@ -89,7 +89,7 @@ pub struct Conditions {
 
 /// One measured observable: a scalar (`value`, `uncertainty`, optional
 /// `replicates`) or a profile (`x`, `x_unit`, `values`, `uncertainties`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Measured {
     /// Observable name, one the scenario produces (`docs/measurements.md`).
@@ -121,7 +121,7 @@ pub struct Measured {
 }
 
 /// One number to compare: a scalar, or one station of a profile.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Observation {
     /// Experiment name.
     pub experiment: String,

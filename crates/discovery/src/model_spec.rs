@@ -17,7 +17,7 @@ use crate::error::{invalid, DiscoveryError};
 pub type ParamSet = BTreeMap<String, f64>;
 
 /// A free parameter and its range.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FreeParameter {
     /// Parameter name.
@@ -29,7 +29,7 @@ pub struct FreeParameter {
 }
 
 /// A DEM soil model: Hertz-Mindlin plus the listed effects.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
     /// What the model is.
@@ -70,6 +70,15 @@ impl ModelSpec {
             }
             if self.effects[..k].contains(name) {
                 return invalid(file, format!("effects[{k}]"), format!("\"{name}\" listed twice"));
+            }
+            if let Some(other) =
+                effects.iter().find(|e| &e.name == name).and_then(|e| e.conflict(&self.effects[..k]))
+            {
+                return invalid(
+                    file,
+                    format!("effects[{k}]"),
+                    format!("\"{name}\" cannot be combined with \"{other}\" (one replaces the other)"),
+                );
             }
         }
         for (name, v) in &self.parameters {
@@ -161,6 +170,12 @@ impl ModelSpec {
                 effect.name
             )));
         }
+        if let Some(other) = effect.conflict(&self.effects) {
+            return Err(DiscoveryError::Refused(format!(
+                "effect \"{}\" cannot be combined with \"{other}\", which the model has (one replaces the other)",
+                effect.name
+            )));
+        }
         let mut m = self.clone();
         m.effects.push(effect.name.clone());
         m.parameters.insert(effect.parameter.clone(), start.clamp(effect.range.0, effect.range.1));
@@ -170,6 +185,26 @@ impl ModelSpec {
             high: effect.range.1,
         });
         Ok(m)
+    }
+}
+
+impl ModelSpec {
+    /// This model without `effect`: its name, its parameter's value and
+    /// its free range removed (the effect is then off, at 0).
+    pub fn without_effect(&self, effect: &EffectInfo) -> Result<ModelSpec, DiscoveryError> {
+        if !self.effects.contains(&effect.name) {
+            return Err(DiscoveryError::Refused(format!("effect \"{}\" is not in the model", effect.name)));
+        }
+        let mut m = self.clone();
+        m.effects.retain(|e| e != &effect.name);
+        m.parameters.remove(&effect.parameter);
+        m.free.retain(|f| f.parameter != effect.parameter);
+        Ok(m)
+    }
+
+    /// The effects as a sorted set: the identity of a model form.
+    pub fn effect_set(&self) -> std::collections::BTreeSet<String> {
+        self.effects.iter().cloned().collect()
     }
 }
 
@@ -204,5 +239,10 @@ pub fn soil_model(p: &ParamSet) -> SoilModel {
     m.laws.capillary.volume_ratio = g("bridge_volume_ratio");
     m.laws.capillary.surface_tension = g("bridge_surface_tension");
     m.laws.capillary.contact_angle = g("bridge_contact_angle");
+    let eepa = g("eepa_surface_energy");
+    if eepa > 0.0 {
+        m.laws.eepa.surface_energy = eepa;
+        m.laws.eepa.plasticity_ratio = g("eepa_plasticity_ratio");
+    }
     m
 }

@@ -9,10 +9,13 @@ use serde::Serialize;
 
 use crate::compare::Comparison;
 use crate::diagnose::Diagnosis;
-use crate::discover::DiscoverReport;
+use crate::discover::{DiscoverReport, DiscoverStep};
 use crate::error::DiscoveryError;
 use crate::fit::FitReport;
+use crate::fit_book::describe;
 use crate::measurement::MeasurementSet;
+use crate::removal::RemovalTest;
+use crate::rivals::Rival;
 
 fn io(p: &Path, e: impl std::fmt::Display) -> DiscoveryError {
     DiscoveryError::Io { path: p.display().to_string(), reason: e.to_string() }
@@ -384,6 +387,117 @@ pub fn write_fit(set: &MeasurementSet, f: &FitReport, dir: &Path) -> Result<Vec<
     Ok(files)
 }
 
+/// What a round did next, for the rounds table.
+fn step_action(s: &DiscoverStep) -> String {
+    match (&s.added, &s.removed, &s.adopted, s.restarted) {
+        (Some(e), _, _, _) => format!("add {e}"),
+        (_, Some(e), _, _) => format!("remove {e}"),
+        (_, _, Some(f), _) => format!("adopt rival {f}"),
+        (_, _, _, true) => "refit from a better start".into(),
+        _ => "—".into(),
+    }
+}
+
+/// The removal tests of one round as a table.
+pub fn removal_markdown(tests: &[RemovalTest]) -> String {
+    let mut md = String::from(
+        "| effect | χ² with | χ² without | Λ | p | Holm p | parameter | needed | presence |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for t in tests {
+        md += &format!(
+            "| {} | {:.2} | {:.2} | {:.2} | {:.2e} | {:.2e} | {} | {} | {:.1}σ |\n",
+            t.effect,
+            t.chi2_with,
+            t.chi2_without,
+            t.statistic,
+            t.p_value,
+            t.p_adjusted,
+            match (t.value, t.se) {
+                (Some(v), Some(se)) => format!("{} ± {}", num(v), num(se)),
+                _ => "fixed".into(),
+            },
+            if t.needed { "yes" } else { "no" },
+            t.sigma
+        );
+    }
+    md
+}
+
+/// The search's conclusion: presence of each effect, rivals, proposals.
+pub fn conclusion_markdown(r: &DiscoverReport) -> String {
+    let mut md = String::from("\n## Conclusion\n\n");
+    md += &format!("Final model: {}. Moves: {}.\n", describe(&r.model.effects), {
+        let m = r.moves();
+        if m.is_empty() {
+            "none".to_string()
+        } else {
+            m.join(", ")
+        }
+    });
+    if !r.presence.is_empty() {
+        md += "\n### Each effect's presence (χ² rise when it is removed)\n\n";
+        md += &removal_markdown(&r.presence);
+    }
+    if let Some(rv) = &r.rivals {
+        md += &format!(
+            "\n### Rival forms\n\nRule: {}. The search fitted {} simulation points.\n\n{}\n\n",
+            rv.rule, rv.points_evaluated, rv.conclusion
+        );
+        md += "| form | change | χ² | k | AIC | ΔAIC | parameters |\n|---|---|---|---|---|---|---|\n";
+        let row = |x: &Rival, tag: &str| {
+            format!(
+                "| {}{} | {} | {:.2} | {} | {:.2} | {:+.2} | {} |\n",
+                describe(&x.effects),
+                tag,
+                if x.change.is_empty() { "best".into() } else { x.change.clone() },
+                x.chi2,
+                x.free_parameters,
+                x.aic,
+                x.delta_aic,
+                x.parameters
+                    .iter()
+                    .map(|p| format!("{} {} ± {}", p.parameter, num(p.value), num(p.se)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        md += &row(&rv.best, "");
+        for x in &rv.rivals {
+            md += &row(x, " (rival)");
+        }
+        for x in rv.rejected.iter().take(6) {
+            md += &row(x, "");
+        }
+        for why in &rv.skipped {
+            md += &format!("\nSkipped: {why}.\n");
+        }
+    }
+    if !r.proposals.is_empty() {
+        md += "\n### The experiments that would tell the rivals apart\n\n";
+        md +=
+            "| experiment | scenario | conditions | separation (refitted) | pairs |\n|---|---|---|---|---|\n";
+        for p in &r.proposals {
+            md += &format!(
+                "| {} | {} | {} | {:.1}σ | {} |\n",
+                p.experiment.name,
+                p.experiment.scenario.name(),
+                serde_json::to_string(&p.experiment.conditions).unwrap_or_default().replace('|', "/"),
+                p.sigma,
+                p.pairs
+                    .iter()
+                    .map(|q| format!(
+                        "{} vs {}: {:.1}σ (fixed parameters {:.1}σ)",
+                        q.a, q.b, q.sigma, q.fixed_sigma
+                    ))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            );
+        }
+    }
+    md
+}
+
 /// Writes discover's files into `dir`: discover.json, discover.md,
 /// misfit.svg, final_model.json and the final residual plots.
 pub fn write_discover(
@@ -402,7 +516,7 @@ pub fn write_discover(
         "# Discover: compare, fit, diagnose, add, refit\n\nSimulator: {}. Stopped: {}.\n\n",
         r.simulator, r.stopped
     );
-    md += "| round | effects | χ² | dof | χ²/dof | p | added |\n|---|---|---|---|---|---|---|\n";
+    md += "| round | effects | χ² | dof | χ²/dof | p | then |\n|---|---|---|---|---|---|---|\n";
     for (k, s) in r.steps.iter().enumerate() {
         let c = &s.fit.comparison;
         md += &format!(
@@ -412,11 +526,7 @@ pub fn write_discover(
             c.dof,
             c.chi2_per_dof,
             c.p_value,
-            match (&s.added, s.restarted) {
-                (Some(e), _) => e.clone(),
-                (None, true) => "— (refit from a better start)".into(),
-                (None, false) => "—".into(),
-            }
+            step_action(s)
         );
     }
     md += "\n## Each observable's z-score by round\n\n| observable |";
@@ -435,12 +545,18 @@ pub fn write_discover(
             md += "\n";
         }
     }
+    md += &conclusion_markdown(r);
     for (k, s) in r.steps.iter().enumerate() {
-        md += &format!(
-            "\n## Round {k}\n\n### Fit\n\n{}\n### Diagnosis\n\n{}",
-            fit_markdown(&s.fit),
-            diagnosis_markdown(&s.diagnosis)
-        );
+        md += &format!("\n## Round {k}\n\n### Fit\n\n{}", fit_markdown(&s.fit));
+        if !s.removal.is_empty() {
+            md += &format!("\n### Removal tests\n\n{}", removal_markdown(&s.removal));
+        }
+        if let Some(d) = &s.diagnosis {
+            md += &format!("\n### Diagnosis\n\n{}", diagnosis_markdown(d));
+        }
+        if !s.why.is_empty() {
+            md += &format!("\n{}.\n", s.why);
+        }
     }
     write_text(&files[1], &md)?;
     plot_misfit(r, &files[2])?;

@@ -13,7 +13,7 @@ use crate::simulate::{predict, Simulator};
 
 /// What to measure: experiments with their conditions and observables
 /// (stations for profiles), no values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Plan {
     /// The experiments.
@@ -21,7 +21,7 @@ pub struct Plan {
 }
 
 /// One planned experiment.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannedExperiment {
     /// Name.
@@ -36,7 +36,7 @@ pub struct PlannedExperiment {
 }
 
 /// One planned observable.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannedObservable {
     /// Name (see `docs/measurements.md`).
@@ -48,7 +48,7 @@ pub struct PlannedObservable {
 
 /// Measurement noise: one standard deviation, max(relative·|value|, the
 /// unit's floor); angles get `angle_deg` alone.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Noise {
     /// Relative noise. Default: 0.03.
@@ -80,7 +80,7 @@ impl Default for Noise {
 }
 
 impl Noise {
-    fn sd(&self, unit: &str, value: f64) -> f64 {
+    pub(crate) fn sd(&self, unit: &str, value: f64) -> f64 {
         let floor = match unit {
             "deg" => return self.angle_deg,
             "m" => self.length_m,
@@ -123,7 +123,7 @@ impl Plan {
     }
 
     /// The measurement set with placeholder values (for simulating it).
-    fn skeleton(&self) -> MeasurementSet {
+    pub(crate) fn skeleton(&self) -> MeasurementSet {
         MeasurementSet {
             description: String::new(),
             experiments: self

@@ -50,13 +50,22 @@ fn each_hidden_effect_is_ranked_first_added_and_recovered() {
             first.fit.comparison.p_value
         );
         // diagnose ranks the hidden effect first and detects it.
-        assert_eq!(first.diagnosis.ranked[0].effect.name, name, "{name}: {}", first.diagnosis.summary);
-        assert_eq!(first.diagnosis.detected.as_deref(), Some(name));
-        assert!(first.diagnosis.summary.contains(name));
+        assert_eq!(
+            first.diagnosis.as_ref().unwrap().ranked[0].effect.name,
+            name,
+            "{name}: {}",
+            first.diagnosis.as_ref().unwrap().summary
+        );
+        assert_eq!(first.diagnosis.as_ref().unwrap().detected.as_deref(), Some(name));
+        assert!(first.diagnosis.as_ref().unwrap().summary.contains(name));
         // discover adds exactly it, then stops.
         assert_eq!(r.model.effects, vec![name.to_string()], "{name}: {}", r.stopped);
         let last = r.steps.last().unwrap();
-        assert!(last.diagnosis.detected.is_none(), "{name}: then {}", last.diagnosis.summary);
+        assert!(
+            last.diagnosis.as_ref().unwrap().detected.is_none(),
+            "{name}: then {}",
+            last.diagnosis.as_ref().unwrap().summary
+        );
         // The misfit falls to the noise level: χ² is plausible for its dof.
         let c = &last.fit.comparison;
         assert!(c.p_value > 1e-3, "{name}: final χ²/dof = {:.2}, p = {:.2e}", c.chi2_per_dof, c.p_value);
@@ -133,9 +142,9 @@ fn a_model_that_already_has_the_truth_finds_nothing_more() {
     let truth = base.with_effect(&reg.effect("capillary_bridge").unwrap(), 0.03).unwrap();
     let data = synth(&sim, &truth, &plan, 5, &Noise::default(), &reg).unwrap();
     let r = discover(&sim, &data, &truth, &reg, &DiscoverOptions::default()).unwrap();
-    assert_eq!(r.steps.len(), 1, "{}", r.steps[0].diagnosis.summary);
+    assert_eq!(r.steps.len(), 1, "{}", r.steps[0].diagnosis.as_ref().unwrap().summary);
     assert!(
-        r.steps[0].diagnosis.ranked.iter().all(|t| t.effect.name != "capillary_bridge"),
+        r.steps[0].diagnosis.as_ref().unwrap().ranked.iter().all(|t| t.effect.name != "capillary_bridge"),
         "a candidate already in the model is not tested"
     );
 }
@@ -180,12 +189,25 @@ fn plasticity_is_found_once_a_compression_test_joins_the_heap() {
     let opts = DiscoverOptions::default();
     let data = synth(&sim, &truth, &heap_only, 3, &Noise::default(), &reg).unwrap();
     let r = discover(&sim, &data, &base, &reg, &opts).unwrap();
-    assert!(r.steps[0].diagnosis.detected.is_none(), "heap alone: {}", r.steps[0].diagnosis.summary);
+    assert!(
+        r.steps[0].diagnosis.as_ref().unwrap().detected.is_none(),
+        "heap alone: {}",
+        r.steps[0].diagnosis.as_ref().unwrap().summary
+    );
     let data = synth(&sim, &truth, &both, 3, &Noise::default(), &reg).unwrap();
     let r = discover(&sim, &data, &base, &reg, &opts).unwrap();
     let first = &r.steps[0];
-    assert_eq!(first.diagnosis.ranked[0].effect.name, "plasticity", "{}", first.diagnosis.summary);
-    assert!(first.diagnosis.summary.contains("oedometer / rebound_strain"), "{}", first.diagnosis.summary);
+    assert_eq!(
+        first.diagnosis.as_ref().unwrap().ranked[0].effect.name,
+        "plasticity",
+        "{}",
+        first.diagnosis.as_ref().unwrap().summary
+    );
+    assert!(
+        first.diagnosis.as_ref().unwrap().summary.contains("oedometer / rebound_strain"),
+        "{}",
+        first.diagnosis.as_ref().unwrap().summary
+    );
     assert!(r.model.effects.contains(&"plasticity".to_string()), "{}", r.stopped);
     let last = r.steps.last().unwrap();
     assert!(last.fit.comparison.p_value > 1e-3, "final χ²/dof {:.2}", last.fit.comparison.chi2_per_dof);
@@ -213,7 +235,12 @@ fn slick_walls_are_found_with_a_wall_friction_test_in_the_plan() {
     let data = synth(&sim, &truth, &plan, 1, &Noise::default(), &reg).unwrap();
     let r = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
     let first = &r.steps[0];
-    assert_eq!(first.diagnosis.ranked[0].effect.name, "wall_friction", "{}", first.diagnosis.summary);
+    assert_eq!(
+        first.diagnosis.as_ref().unwrap().ranked[0].effect.name,
+        "wall_friction",
+        "{}",
+        first.diagnosis.as_ref().unwrap().summary
+    );
     assert!(r.model.effects.contains(&"wall_friction".to_string()), "{}", r.stopped);
     let last = r.steps.last().unwrap();
     assert!(last.fit.comparison.p_value > 1e-3, "final χ²/dof {:.2}", last.fit.comparison.chi2_per_dof);
@@ -221,4 +248,77 @@ fn slick_walls_are_found_with_a_wall_friction_test_in_the_plan() {
         let p = last.fit.free.iter().find(|p| p.parameter == name).unwrap();
         assert!(p.ci95.0 <= want && want <= p.ci95.1, "{name} = {} ± {} (truth {want})", p.value, p.se);
     }
+}
+
+/// EEPA adhesion hidden in the same data (the shear box carries its
+/// signature, a cohesion growing as σ^{1/3}, less curved than JKR's √σ):
+/// ranked first, added, the misfit to the noise, Δγ recovered inside its
+/// interval. Its χ² is steeper than quadratic below the fit (the interval
+/// check's simulated rise at −2 se is about twice the Jacobian's), so the
+/// profile interval is narrower than the linearised one, and the check
+/// that the two agree, made for the others above, does not apply.
+#[test]
+fn hidden_eepa_adhesion_is_found_and_recovered() {
+    let reg = Registry::new();
+    let (plan, base) = (plan(), base(&reg));
+    let sim = ClosedForm::default();
+    let effect = reg.effect("eepa").unwrap();
+    let truth = base.with_effect(&effect, 2.0).unwrap();
+    let data = synth(&sim, &truth, &plan, 11, &Noise::default(), &reg).unwrap();
+    let mut opts = DiscoverOptions::default();
+    opts.fit.profile = true;
+    let r = discover(&sim, &data, &base, &reg, &opts).unwrap();
+    let first = r.steps[0].diagnosis.as_ref().unwrap();
+    assert_eq!(first.ranked[0].effect.name, "eepa", "{}", first.summary);
+    assert_eq!(r.model.effects, vec!["eepa".to_string()], "{:?}", r.moves());
+    let last = r.steps.last().unwrap();
+    assert!(last.fit.comparison.p_value > 1e-3, "final χ²/dof {:.2}", last.fit.comparison.chi2_per_dof);
+    let p = last.fit.free.iter().find(|p| p.parameter == effect.parameter).unwrap();
+    assert!(p.ci95.0 <= 2.0 && 2.0 <= p.ci95.1, "Δγ = {} ± {}", p.value, p.se);
+    let (lo, hi) = p.profile_ci95.unwrap();
+    assert!(lo <= 2.0 && 2.0 <= hi, "profile [{lo}, {hi}]");
+    // JKR, which EEPA replaces, is not offered beside it, and the rival
+    // search weighed JKR in its place.
+    let rv = r.rivals.as_ref().unwrap();
+    assert!(
+        rv.rivals.iter().chain(&rv.rejected).any(|x| x.change == "jkr in place of eepa"),
+        "{:?}",
+        rv.rejected.iter().map(|x| &x.change).collect::<Vec<_>>()
+    );
+    let with_eepa: Vec<_> = r.steps.iter().filter(|s| s.effects.contains(&"eepa".to_string())).collect();
+    assert!(!with_eepa.is_empty());
+    for s in with_eepa {
+        if let Some(d) = &s.diagnosis {
+            assert!(
+                d.ranked.iter().all(|t| t.effect.name != "jkr"),
+                "JKR offered beside EEPA: {}",
+                d.summary
+            );
+        }
+    }
+}
+
+/// A model that combines EEPA with JKR (which it replaces) is refused by
+/// name.
+#[test]
+fn eepa_with_jkr_is_refused_by_name() {
+    let reg = Registry::new();
+    let m: ModelSpec = serde_json::from_value(serde_json::json!({
+        "effects": ["jkr", "eepa"],
+        "parameters": { "surface_energy": 1.0, "eepa_surface_energy": 1.0 }
+    }))
+    .unwrap();
+    let e = m.validate("m.json", &reg).unwrap_err().to_string();
+    assert!(e.contains("m.json") && e.contains("effects[1]") && e.contains("replaces"), "{e}");
+    let jkr = reg.effect("jkr").unwrap();
+    let with_jkr = ModelSpec {
+        effects: vec![],
+        parameters: Default::default(),
+        free: vec![],
+        description: String::new(),
+    }
+    .with_effect(&jkr, 1.0)
+    .unwrap();
+    let e = with_jkr.with_effect(&reg.effect("eepa").unwrap(), 1.0).unwrap_err().to_string();
+    assert!(e.contains("cannot be combined with \"jkr\""), "{e}");
 }

@@ -49,7 +49,7 @@ fn a_fit_stopped_short_is_refitted_from_the_better_point_not_blamed_on_an_effect
     let bent = FnSimulator { name: "bent closed form".into(), f: bent };
     let r = discover(&bent, &set, &model, &reg, &opts).unwrap();
     let first = &r.steps[0];
-    let d = &first.diagnosis;
+    let d = first.diagnosis.as_ref().expect("round 0 is diagnosed");
     assert!(d.ranked.iter().all(|t| t.significant), "{}", d.summary);
     assert!(d.ranked.iter().all(|t| t.refit_needs_effect == Some(false)), "{:?}", d.ranked);
     assert!(d.detected.is_none(), "{}", d.summary);
@@ -62,7 +62,7 @@ fn a_fit_stopped_short_is_refitted_from_the_better_point_not_blamed_on_an_effect
     assert_eq!(r.steps.len(), 2, "{}", r.stopped);
     let last = &r.steps[1];
     assert!(last.fit.comparison.chi2 < 1e-3, "χ² = {}", last.fit.comparison.chi2);
-    assert!(!last.restarted && last.diagnosis.detected.is_none());
+    assert!(!last.restarted && last.diagnosis.as_ref().unwrap().detected.is_none());
     assert!(r.model.effects.is_empty());
     // With restarts refused, the refit rule alone still keeps the
     // candidates whose refits did not need them out of the model.

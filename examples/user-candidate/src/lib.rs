@@ -55,6 +55,8 @@ impl UserEffect for WallAdhesionEffect {
             range: (0.0, 50.0),
             two_sided: false,
             about: "soil adhering to walls with a force k·r (user effect from the tutorial)".into(),
+            // It adds to any other effect; it replaces none.
+            excludes: Vec::new(),
         }
     }
 

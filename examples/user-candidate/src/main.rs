@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "round {k}: [{}] χ²/dof = {:.2}: {}",
             s.effects.join(", "),
             s.fit.comparison.chi2_per_dof,
-            s.diagnosis.summary
+            s.summary()
         );
     }
     for f in report::write_discover(&set, &r, &out)? {
