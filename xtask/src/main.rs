@@ -10,6 +10,7 @@ mod discover_cmd;
 mod fidelity;
 mod paper_check;
 mod repose_map;
+mod schema;
 mod shear;
 mod verify_furrow;
 mod wall_friction;
@@ -34,7 +35,7 @@ enum Command {
     VerifyFurrow(verify_furrow::VerifyFurrow),
     /// Execute one job file written by `--emit-jobs` into its cache.
     RunJob(calibrate::RunJob),
-    /// The bed benchmark of shared/bench/bed.md; prints one JSON object.
+    /// The bed benchmark of bench/bed/README.md; prints one JSON object.
     BenchBed(bench_bed::BenchBed),
     /// What two threads reach here on perfectly parallel work (the
     /// machine's ceiling beside bench-bed's figure); prints one JSON object.
@@ -60,11 +61,15 @@ enum Command {
     Fit(discover_cmd::ModelData),
     /// At the fitted model, test each candidate effect the model lacks.
     Diagnose(discover_cmd::Diagnose),
-    /// Compare, fit, diagnose, add the best candidate, refit, until none
-    /// is significant.
-    Discover(discover_cmd::ModelData),
+    /// Stepwise selection of effects both ways (fit, drop what is no longer
+    /// needed, diagnose, add the best candidate), then the rival forms and
+    /// the experiments that would tell them apart.
+    Discover(discover_cmd::DiscoverArgs),
     /// Simulate a measurement set from a truth model and add noise.
     Synth(discover_cmd::Synth),
+    /// The JSON Schema of an input format (`--write`: all to schemas/ and
+    /// the reference page; `--check`: fail when stale or a data file is invalid).
+    Schema(schema::Schema),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -85,5 +90,9 @@ fn main() -> anyhow::Result<()> {
         Command::Diagnose(args) => discover_cmd::diagnose(args),
         Command::Discover(args) => discover_cmd::discover(args),
         Command::Synth(args) => discover_cmd::synth(args),
+        Command::Schema(args) => {
+            let mut cli = <Cli as clap::CommandFactory>::command();
+            schema::run(args, &schema::commands_page(&mut cli))
+        }
     }
 }

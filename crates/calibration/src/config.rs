@@ -13,7 +13,7 @@ use crate::jump::JumpConfig;
 use crate::parameter::Parameter;
 
 /// One factor of the screening design.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FactorSpec {
     /// Name in reports (the paper's letter and a word).
@@ -97,7 +97,7 @@ impl FactorSpec {
 }
 
 /// Screening stage settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScreeningConfig {
     /// Plackett-Burman runs. Default: 12 (the paper's).
@@ -133,7 +133,7 @@ impl Default for ScreeningConfig {
 }
 
 /// Steepest-ascent stage settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AscentConfig {
     /// Points on the path across the screening region. Default: 5 (Table 5).
@@ -155,7 +155,7 @@ impl Default for AscentConfig {
 }
 
 /// Response-surface stage settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SurfaceConfig {
     /// Centre points of the Box-Behnken design. Default: 5 (Table 6).
@@ -173,7 +173,7 @@ impl Default for SurfaceConfig {
 }
 
 /// Verification settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct VerifyConfig {
     /// Seeds of the verification runs at the optimum. Default: 3.
@@ -187,7 +187,7 @@ impl Default for VerifyConfig {
 }
 
 /// The whole calibration.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CalibrationConfig {
     /// Measured angle of repose (degrees). Default: 53 (the paper's).

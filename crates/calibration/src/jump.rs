@@ -26,7 +26,7 @@ use crate::runner::Runner;
 use crate::screening::ScreeningReport;
 
 /// Settings of the jump probe.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct JumpConfig {
     /// Path coordinates probed inside the jump (0 switches the probe off).
@@ -46,7 +46,7 @@ impl Default for JumpConfig {
 }
 
 /// One probed point.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct JumpPoint {
     /// Path coordinate.
     pub t: f64,
@@ -63,7 +63,7 @@ pub struct JumpPoint {
 }
 
 /// What the probe found.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct JumpReport {
     /// The path's steepest heap: its coordinate and angle (°).
     pub heap: (f64, f64),

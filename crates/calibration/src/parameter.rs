@@ -5,7 +5,7 @@ use scenarios::SoilModel;
 use serde::{Deserialize, Serialize};
 
 /// A parameter of [`SoilModel`] that a factor sets (SI units).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Parameter {
     /// Soil shear modulus G (Pa).

@@ -32,7 +32,7 @@ use crate::runner::Runner;
 /// What to map. The default is the 50 mm walled slice's soil of
 /// `data/collapse/slice_50mm.json` (G 7.07 MPa, μs 0.36, μr 0.30,
 /// e 0.225, ν 0.2) through the heap-to-block transition.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ReposeMapConfig {
     /// The model every point starts from. Default: the paper's Table 1
@@ -134,7 +134,7 @@ impl ReposeMapConfig {
 }
 
 /// One run of the map.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct MapRun {
     /// Its seed.
     pub seed: u64,
@@ -148,7 +148,7 @@ pub struct MapRun {
 }
 
 /// The distribution of one definition's angle over a point's heaps.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct AngleSpread {
     /// Heaps read by the definition.
     pub heaps: usize,
@@ -196,7 +196,7 @@ impl AngleSpread {
 }
 
 /// One point of the map: its settings, its runs, their summary.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct MapPoint {
     /// Shear modulus (Pa).
     pub shear_modulus: f64,
@@ -219,7 +219,7 @@ pub struct MapPoint {
 
 /// A run of consecutive Bond numbers (at one modulus and rolling friction)
 /// whose points are reproducible in the band.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Band {
     /// The definition.
     pub definition: AngleDefinition,
@@ -234,7 +234,7 @@ pub struct Band {
 }
 
 /// The map and what it shows.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ReposeMap {
     /// The config it ran.
     pub config: ReposeMapConfig,

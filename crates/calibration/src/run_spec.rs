@@ -14,33 +14,12 @@ use crate::error::CalibError;
 use crate::parameter::Parameter;
 
 /// Bumped whenever a change to the engine or scenarios changes results, so
-/// that old cache entries are not reused. r8: pair histories stored as
-/// `f32` springs and particles re-sorted only when locality decays. r9:
-/// the JKR contact radius takes a cube root within 1 ulp of the correctly
-/// rounded one, pair-loop blocks may be as small as 128 particles (sums
-/// in another order), collapses record their angle history and `quick`
-/// ones flow for at most 1.0 s. r10: the JKR law solves its contact
-/// radius by Newton's method from the previous step's (last bits differ
-/// from the closed form's). r11: the settle detector counts translational
-/// kinetic energy only (grains spinning in place no longer delay the
-/// release and the end of the flow). r12: the constant-torque rolling law
-/// forms its torque with three divisions instead of six (the same torque
-/// up to rounding). r13: the `quick` collapse is a 25 mm slice between real
-/// side walls standing for the paper's 100 mm box (wall friction scaled),
-/// no longer a periodic slice; the shear presets consolidate for up to
-/// 1.0 s (was 0.3 s) and switch a sample's cohesion on once it is
-/// consolidated. r14: the pair loop splits a system of fewer than 16
-/// blocks into blocks of half or a quarter the size, each reaching two or
-/// four blocks on (the same forces summed in another order). r15: a
-/// re-sort orders the particles along the axis they span the most cells
-/// of, when that is 1.25 times the default's (`Grid::adapt_order`; a
-/// collapsed heap: the same forces summed in another order). r16: the
-/// collapse reports its angle by every definition (`angle_line_fit`,
-/// `angle_face`, `angle_top_to_toe`) and the lines they were read on.
+/// that old cache entries are not reused (a run's cache key hashes it).
+/// What each version changed is in `CHANGELOG.md`.
 pub const RESULTS_VERSION: &str = concat!("engine-", env!("CARGO_PKG_VERSION"), "-r16");
 
 /// The scenario of a run, with its full config.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "scenario", content = "config", rename_all = "snake_case")]
 pub enum Scenario {
     /// The lateral-wall collapse.
@@ -63,7 +42,7 @@ pub enum Scenario {
 /// block stands (90°) when `angle* ≥ stands_above_deg` (90 by default).
 /// Values in the parameters' SI
 /// units.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SyntheticAngle {
     /// Intercept (degrees).
@@ -114,7 +93,7 @@ impl SyntheticAngle {
 }
 
 /// A simulation to run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
     /// A label for reports ("screening 3").
@@ -134,7 +113,7 @@ pub struct RunSpec {
 }
 
 /// A user effect in a run: its registered name and its parameter value.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct UserEffectValue {
     /// Registered name.

@@ -28,7 +28,7 @@ use crate::run_spec::Scenario;
 use crate::runner::Runner;
 
 /// One measured station.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MeasuredStation {
     /// Position along the bin (m).
@@ -40,7 +40,7 @@ pub struct MeasuredStation {
 }
 
 /// A furrow measurement file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FurrowMeasurement {
     /// What it is and where it comes from.
@@ -115,7 +115,7 @@ pub fn load_params(path: &Path) -> Result<SoilModel, CalibError> {
 }
 
 /// One station compared.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct StationComparison {
     /// Measured station.
     pub measured: MeasuredStation,
@@ -134,7 +134,7 @@ pub struct StationComparison {
 }
 
 /// The verification report.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct FurrowReport {
     /// The model simulated.
     pub model: SoilModel,

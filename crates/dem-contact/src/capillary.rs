@@ -29,7 +29,7 @@ use crate::error::{non_negative, ContactError};
 use crate::law::ContactLaw;
 
 /// A capillary (pendular) liquid bridge; off when `volume_ratio` is 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CapillaryBridge {
     /// Bridge volume over the cube of the smaller radius, v = V / r³

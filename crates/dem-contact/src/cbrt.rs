@@ -3,7 +3,7 @@
 //!
 //! The JKR contact radius needs a cube root per bonded contact per step.
 //! `f64::cbrt` now resolves to a correctly rounded implementation that
-//! spent 13 % of a cohesive 2 000-particle collapse (perf, session 6);
+//! spent 13 % of a cohesive 2 000-particle collapse (perf);
 //! correct rounding buys nothing in a force law. Here: an exponent-divided
 //! first guess (a few per cent off), two Halley steps (error cubed each),
 //! one Newton step to round off. Measured: 9 ns against 23 ns, and at most

@@ -11,7 +11,7 @@ use crate::pair::PairCoefficients;
 ///
 /// Built by [`PairConstants::new`], which validates its inputs; the engine
 /// keeps one per pair of material indices.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PairConstants {
     /// Effective Young's modulus E* (Pa).
     pub e_star: f64,

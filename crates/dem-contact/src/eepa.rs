@@ -45,7 +45,7 @@ const N: f64 = 1.5;
 
 /// EEPA's parameters; off (exactly Hertz) when all three of
 /// `plasticity_ratio`, `surface_energy` and `constant_pull_off` are zero.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Eepa {
     /// Contact plasticity ratio λ_p = 1 − k1/k2 in [0, 0.95]. Default: 0.

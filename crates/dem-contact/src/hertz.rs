@@ -19,7 +19,7 @@ use crate::law::ContactLaw;
 ///
 /// The friction load it sets is the elastic force (damping excluded), so
 /// that a fast-separating contact does not lose its friction abruptly.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct HertzNormal;
 
 impl HertzNormal {

@@ -55,7 +55,7 @@ use crate::hertz::HertzNormal;
 use crate::law::ContactLaw;
 
 /// Which normal load limits friction under cohesion.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum JkrFrictionLoad {
     /// EDEM: the repulsive part `4E*a³/(3R*)`. The default.
@@ -71,7 +71,7 @@ pub enum JkrFrictionLoad {
 /// *replaces* the normal force, stiffness, contact radius and friction load
 /// that the Hertz law wrote. With γ = 0 it does nothing, so the stack is
 /// exactly Hertz-Mindlin.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Jkr {
     /// Normal load used for the friction limit. Default: `RepulsivePart`.

@@ -7,7 +7,7 @@ use crate::error::{positive, ContactError};
 /// Elastic properties and density of one material (SI units).
 ///
 /// Young's modulus is derived, never stored: `E = 2G(1 + ν)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Shear modulus G in Pa. Default: 1.2e6 (the paper's calibrated soil).

@@ -22,7 +22,7 @@ use crate::law::ContactLaw;
 ///   `μ_s·F_load` the contact slides: the spring is scaled back to the limit
 ///   and the viscous part is dropped; in stick, spring plus damping is capped
 ///   at the limit too, so `|F_t| ≤ μ_s·F_load` always holds.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct MindlinTangential;
 
 impl ContactLaw for MindlinTangential {

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{non_negative, ContactError};
 
 /// Coefficients that belong to a material *pair*, as EDEM's "interaction" tab.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PairCoefficients {
     /// Coefficient of restitution e in (0, 1]. Default: 0.3.

@@ -27,7 +27,7 @@ use crate::error::ContactError;
 use crate::law::ContactLaw;
 
 /// Plastic unloading; off when `ratio` is 0.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlasticUnloading {
     /// Plasticity ratio λ_p = δ_p/δ_max in [0, 0.8]. Default: 0 (elastic).

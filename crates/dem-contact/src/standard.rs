@@ -22,7 +22,7 @@ use crate::rolling::RollingResistance;
 /// liquid bridge are off by default and cost one branch each when off. Cohesion is off for a material pair whose surface energy
 /// is zero. Downstream crates extend it by stacking:
 /// `(HertzMindlinJkr, MyEffect)` is itself a [`ContactLaw`].
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct HertzMindlinJkr {
     /// JKR options. Default: EDEM's friction load.

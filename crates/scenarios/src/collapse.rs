@@ -28,7 +28,7 @@ use crate::surface::{
 use crate::ScenarioError;
 
 /// How the lateral wall goes.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Release {
     /// Removed at once.
@@ -41,7 +41,7 @@ pub enum Release {
 }
 
 /// Fidelity presets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Fidelity {
     /// The paper's box and 8 000 particles.
@@ -60,7 +60,7 @@ pub enum Fidelity {
 }
 
 /// The collapse set-up (SI units).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CollapseConfig {
     /// Box length along x (m); the lateral wall is at x = length.
@@ -174,7 +174,7 @@ pub struct CollapseConfig {
 }
 
 /// See [`CollapseConfig::cohesive_slice`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CohesiveSlice {
     /// Pull-off force in grain weights above which the wider slice runs.

@@ -38,7 +38,7 @@ use crate::soil::SoilModel;
 use crate::ScenarioError;
 
 /// The confined compression set-up (SI units).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CompressionConfig {
     /// Inner diameter of the ring (m). Presets: 0.0618 (`test`: 0.040).

@@ -48,7 +48,7 @@ use crate::surface::surface_profile;
 use crate::ScenarioError;
 
 /// The furrow opener.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OpenerConfig {
     /// Width of the section at the top (m). Paper: 0.100.
@@ -71,7 +71,7 @@ pub struct OpenerConfig {
 }
 
 /// The soil-bin set-up (SI units).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FurrowConfig {
     /// Bin length along the travel, x (m).

@@ -11,7 +11,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Width and depth of one cross-section (m).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct FurrowSection {
     /// Undisturbed surface level h₀ (m).
     pub surface: f64,

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// τ = c + σ·tan φ, fitted by least squares.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct MohrCoulomb {
     /// Internal friction angle φ (degrees).
     pub friction_angle_deg: f64,

@@ -22,7 +22,7 @@ mod nan_as_null {
 }
 
 /// A scalar observable.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Scalar {
     /// Value, in `unit` (NaN, written `null`, when it could not be measured).
     #[serde(deserialize_with = "nan_as_null::one")]
@@ -32,7 +32,7 @@ pub struct Scalar {
 }
 
 /// A profile y(x).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Profile {
     /// Stations.
     #[serde(deserialize_with = "nan_as_null::many")]
@@ -47,7 +47,7 @@ pub struct Profile {
 }
 
 /// Where a result comes from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Provenance {
     /// Scenario name.
     pub scenario: String,
@@ -62,7 +62,7 @@ pub struct Provenance {
 }
 
 /// All observables of one run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Observables {
     /// Scalars by name.
     pub scalars: BTreeMap<String, Scalar>,

@@ -41,7 +41,7 @@ use crate::surface::{first_peak, SurfaceProfile};
 
 /// How the angle of repose is read from a collapse's surface profile (see
 /// the module docs for each rule).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", try_from = "String")]
 pub enum AngleDefinition {
     /// The least-squares line between fractions of the peak height (the
@@ -120,7 +120,7 @@ impl TryFrom<String> for AngleDefinition {
 }
 
 /// The rules' parameters (the presets use the defaults).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AngleRules {
     /// The face: the fewest stations of a run. Default: 4 (20 mm, four
@@ -167,7 +167,7 @@ impl AngleRules {
 
 /// One reading: the angle (°) and the line it was read on, from
 /// `(x, h)` to `(x, h)` (m), for plots.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct AngleReading {
     /// The angle (°), `atan(−slope)`.
     pub angle_deg: f64,
@@ -179,7 +179,7 @@ pub struct AngleReading {
 
 /// The readings of one profile by every definition (`None` where that
 /// definition finds nothing to read).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct AngleReadings {
     /// [`AngleDefinition::LineFit`].
     pub line_fit: Option<AngleReading>,

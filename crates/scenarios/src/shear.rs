@@ -49,7 +49,7 @@ use crate::soil::SoilModel;
 use crate::ScenarioError;
 
 /// The direct shear set-up (SI units).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ShearConfig {
     /// Inner diameter of the box (m). ZJ: 0.0618.
@@ -122,7 +122,7 @@ pub struct ShearConfig {
 /// close, so the sample is weaker than a compacted moist soil; DEM practice
 /// prepares the sample without cohesion and switches it on before the test
 /// (`Simulation::set_pair`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CohesionFrom {
     /// From the fill on: the grains are cohesive while they pour.

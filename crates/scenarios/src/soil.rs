@@ -20,7 +20,7 @@ pub const MIRROR: u16 = 2;
 pub const SCALED_SIDE: u16 = 3;
 
 /// A DEM soil model: what calibration tunes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SoilModel {
     /// Soil particles. Default: the paper's optimum, G = 1.2 MPa, ν = 0.2,

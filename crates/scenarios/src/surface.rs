@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::repose_angle::line_fit;
 
 /// Surface heights h(x) at stations.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SurfaceProfile {
     /// Station centres along x (m).
     pub x: Vec<f64>,

@@ -49,7 +49,7 @@ use crate::soil::SoilModel;
 use crate::ScenarioError;
 
 /// The wall friction set-up (SI units).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct WallFrictionConfig {
     /// Inner diameter of the ring (m). Presets: `paper` 0.095 (the Jenike
     /// wall friction cell), `quick` 0.0618, `test` 0.040.

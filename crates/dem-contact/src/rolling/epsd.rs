@@ -7,7 +7,7 @@ use crate::context::ContactContext;
 use super::rolling_velocity;
 
 /// How the rolling stiffness k_r is set.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum EpsdStiffness {
     /// `k_r = 2.25·S_n·μ_r²·R*²` (Wensrich & Katterfeld 2012; LIGGGHTS
@@ -20,7 +20,7 @@ pub enum EpsdStiffness {
 }
 
 /// Parameters of the EPSD rolling model.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EpsdParams {
     /// Rolling stiffness rule. Default: `WensrichKatterfeld`.

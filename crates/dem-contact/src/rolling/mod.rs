@@ -19,7 +19,7 @@ use crate::law::ContactLaw;
 /// Which rolling resistance model a contact uses.
 ///
 /// The rolling friction coefficient μ_r comes from the pair coefficients.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "model", rename_all = "snake_case")]
 pub enum RollingResistance {
     /// No rolling resistance.
