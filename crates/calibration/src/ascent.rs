@@ -24,7 +24,7 @@ use crate::runner::Runner;
 use crate::screening::{measured, ScreeningReport};
 
 /// One point of the path.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct AscentPoint {
     /// Path coordinate t.
     pub t: f64,
@@ -35,7 +35,7 @@ pub struct AscentPoint {
 }
 
 /// The ascent outcome.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct AscentReport {
     /// Coded direction per selected factor (sums to a unit maximum).
     pub direction: Vec<f64>,

@@ -15,7 +15,7 @@ use crate::error::CalibError;
 use crate::run_spec::{hex, RunSpec};
 
 /// What a cache file holds.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 struct Entry {
     key: String,
     checksum: String,

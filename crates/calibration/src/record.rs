@@ -12,7 +12,7 @@ use crate::run_spec::{RunSpec, Scenario};
 use crate::runner::Runner;
 
 /// A finished run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RunRecord {
     /// Label ("screening r1 #3").
     pub label: String,

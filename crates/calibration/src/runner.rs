@@ -30,7 +30,7 @@ pub struct Silent;
 impl Progress for Silent {}
 
 /// A job file: one run and the cache it writes into.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct JobFile {
     /// The run.
@@ -41,7 +41,7 @@ pub struct JobFile {
 
 /// Counts of how runs were obtained (not part of any report, so that a
 /// resumed campaign's report equals an uninterrupted one).
-#[derive(Debug, Default, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RunStats {
     /// Read from the cache.
     pub cached: usize,
