@@ -71,6 +71,29 @@ fn calibrate_and_verify_furrow_end_to_end_at_test_fidelity() {
     assert!((v.deviation_from_prediction_deg - (v.mean_deg - r.optimum.predicted_deg)).abs() < 1e-9);
     let files = write_report(&r, out.path()).unwrap();
     assert!(files.plots.len() >= 7, "pareto, ascent, fit quality (2), three contours");
+    // Each contour plot reads at a glance: a title saying what is shown,
+    // units on both axes, a colour scale, and isolines with their labels
+    // (or, for a surface without a term in its factors, a note that it is
+    // flat), the optimum marked.
+    let contours: Vec<_> = files.plots.iter().filter(|p| p.to_string_lossy().contains("contour_")).collect();
+    assert!(!contours.is_empty());
+    for p in contours {
+        let svg = std::fs::read_to_string(p).unwrap();
+        assert!(svg.contains("Predicted angle of repose"), "{}: title", p.display());
+        assert!(svg.contains("angle (°)"), "{}: colour scale", p.display());
+        assert!(svg.contains("optimum"), "{}: optimum", p.display());
+        let units = ["(Pa)", "(J/m^2)", "(-)"];
+        assert!(
+            svg.matches(" (").count() >= 2 && units.iter().any(|u| svg.contains(u)),
+            "{}: units",
+            p.display()
+        );
+        assert!(
+            svg.contains("°</text>") || svg.contains("° target") || svg.contains("flat:"),
+            "{}: isolines",
+            p.display()
+        );
+    }
     // A rerun reads every run from the cache: same report, bitwise.
     let again = Runner::new(Cache::open(cache.path()).unwrap(), 2, &Silent, None).unwrap();
     let r2 = calibrate(&cfg, Fidelity::Test, &again).unwrap();

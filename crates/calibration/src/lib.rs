@@ -24,6 +24,7 @@ mod cache;
 pub mod collapse_plots;
 mod config;
 mod error;
+mod isolines;
 mod json_file;
 pub mod jump;
 pub use json_file::read_json;

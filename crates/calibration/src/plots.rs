@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 
 use crate::error::CalibError;
+use crate::isolines;
 use crate::pipeline::Report;
 use crate::surface::predictor;
 
@@ -159,63 +160,175 @@ pub fn fit_quality(report: &Report, pred_path: &Path, resid_path: &Path) -> Resu
     root.present().map_err(err(resid_path))
 }
 
+/// An axis label: the factor's name and its unit.
+fn with_unit(f: &crate::config::FactorSpec) -> String {
+    match f.parameter.unit() {
+        "" => format!("{} (-)", f.name),
+        u => format!("{} ({u})", f.name),
+    }
+}
+
+/// The colour of a value u in [0, 1] (blue low, red high).
+fn ramp(u: f64) -> HSLColor {
+    HSLColor(0.66 * (1.0 - u.clamp(0.0, 1.0)), 0.7, 0.55)
+}
+
 /// Contour plots of the predicted angle over each pair of surface factors,
-/// the others at the optimum; the optimum marked. Returns the files.
+/// the others at the optimum: colour by the angle with its colour scale,
+/// labelled isolines, the target's isoline in black, the optimum marked,
+/// axes with their units. Returns the files.
 pub fn contours(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, CalibError> {
     let s = &report.surface;
     let k = s.factors.len();
     let opt = s.solutions.first().map(|o| o.coded.clone()).unwrap_or_else(|| vec![0.0; k]);
     let mut files = Vec::new();
     let target = report.config.target_angle_deg;
+    let definition = report.config.angle_definition.name();
+    let predict = predictor(&s.fit, k);
+    let n = 40;
     for a in 0..k {
         for b in a + 1..k {
             let path = dir.join(format!("contour_{}{}.svg", rsm::factor_letter(a), rsm::factor_letter(b)));
             let (fa, fb) = (&s.factors[a], &s.factors[b]);
-            let root = SVGBackend::new(&path, (560, 520)).into_drawing_area();
+            // The field at the grid's nodes, coded -1..1 on both axes.
+            let coded = |i: usize| -1.0 + 2.0 * i as f64 / n as f64;
+            let values: Vec<Vec<f64>> = (0..=n)
+                .map(|i| {
+                    (0..=n)
+                        .map(|j| {
+                            let mut x = opt.clone();
+                            x[a] = coded(i);
+                            x[b] = coded(j);
+                            predict(&x)
+                        })
+                        .collect()
+                })
+                .collect();
+            let (lo, hi) = values
+                .iter()
+                .flatten()
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
+            // A reduced model with no term in these factors is flat: say so
+            // on the plot rather than draw one colour without a word.
+            let flat = !lo.is_finite() || hi - lo <= 1e-9 * hi.abs().max(1.0);
+            let (lo, hi) = match (lo.is_finite(), flat) {
+                (false, _) => (0.0, 1.0),
+                (true, true) => (lo - 1.0, lo + 1.0),
+                (true, false) => (lo, hi),
+            };
+            let at = |p: (f64, f64)| {
+                let u = -1.0 + 2.0 * p.0 / n as f64;
+                let v = -1.0 + 2.0 * p.1 / n as f64;
+                (fa.actual(u), fb.actual(v))
+            };
+            let root = SVGBackend::new(&path, (680, 540)).into_drawing_area();
             root.fill(&WHITE).map_err(err(&path))?;
-            let mut c = ChartBuilder::on(&root)
+            let (left, right) = root.split_horizontally(570);
+            let mut c = ChartBuilder::on(&left)
                 .caption(
-                    format!("Predicted angle by {}; black: {target}°", report.config.angle_definition.name()),
-                    ("sans-serif", 15),
+                    format!("Predicted angle of repose ({definition}) over {} and {}", fa.name, fb.name),
+                    ("sans-serif", 14),
                 )
                 .margin(10)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
+                .x_label_area_size(45)
+                .y_label_area_size(80)
                 .build_cartesian_2d(fa.low..fa.high, fb.low..fb.high)
                 .map_err(err(&path))?;
-            c.configure_mesh().x_desc(fa.name.clone()).y_desc(fb.name.clone()).draw().map_err(err(&path))?;
-            let n = 40;
-            let predict = predictor(&s.fit, k);
-            let cell = |i: usize, j: usize| {
-                let mut x = opt.clone();
-                x[a] = -1.0 + 2.0 * (i as f64 + 0.5) / n as f64;
-                x[b] = -1.0 + 2.0 * (j as f64 + 0.5) / n as f64;
-                predict(&x)
-            };
-            let to_a = |u: f64| fa.actual(u);
-            let to_b = |u: f64| fb.actual(u);
-            let mut rects = Vec::new();
+            c.configure_mesh()
+                .x_desc(with_unit(fa))
+                .y_desc(with_unit(fb))
+                .disable_mesh()
+                .draw()
+                .map_err(err(&path))?;
+            let mut rects = Vec::with_capacity(n * n);
             for i in 0..n {
                 for j in 0..n {
-                    let v = cell(i, j);
-                    let u = ((v - 0.0) / 90.0).clamp(0.0, 1.0);
-                    let colour = HSLColor(0.66 * (1.0 - u), 0.7, 0.55);
-                    let (u0, u1) = (-1.0 + 2.0 * i as f64 / n as f64, -1.0 + 2.0 * (i + 1) as f64 / n as f64);
-                    let (v0, v1) = (-1.0 + 2.0 * j as f64 / n as f64, -1.0 + 2.0 * (j + 1) as f64 / n as f64);
-                    let near = (v - target).abs() < 0.75;
-                    let fill = if near { BLACK.filled() } else { colour.filled() };
-                    rects.push(Rectangle::new([(to_a(u0), to_b(v0)), (to_a(u1), to_b(v1))], fill));
+                    let v =
+                        0.25 * (values[i][j] + values[i + 1][j] + values[i][j + 1] + values[i + 1][j + 1]);
+                    let colour = ramp((v - lo) / (hi - lo));
+                    let (p0, p1) = (at((i as f64, j as f64)), at(((i + 1) as f64, (j + 1) as f64)));
+                    rects.push(Rectangle::new([p0, p1], colour.filled()));
                 }
             }
             c.draw_series(rects).map_err(err(&path))?;
+            // Isolines: round levels in grey-white, the target in black.
+            let mut levels: Vec<(f64, bool)> =
+                isolines::nice_levels(lo, hi, 6).into_iter().map(|l| (l, false)).collect();
+            if target > lo && target < hi {
+                levels.retain(|(l, _)| (l - target).abs() > 1e-9);
+                levels.push((target, true));
+            }
+            for (level, is_target) in levels {
+                let segs = isolines::isoline(&values, level);
+                let style = if is_target { BLACK.stroke_width(3) } else { WHITE.stroke_width(1) };
+                for (p, q) in &segs {
+                    c.draw_series(std::iter::once(PathElement::new(vec![at(*p), at(*q)], style)))
+                        .map_err(err(&path))?;
+                }
+                // The label at the middle segment of the line.
+                if let Some((p, _)) = segs.get(segs.len() / 2) {
+                    let label = if is_target { format!("{level}° target") } else { format!("{level}°") };
+                    c.draw_series(std::iter::once(Text::new(label, at(*p), ("sans-serif", 12).into_font())))
+                        .map_err(err(&path))?;
+                }
+            }
+            if flat {
+                let mid = (0.5 * (fa.low + fa.high), 0.5 * (fb.low + fb.high));
+                let note =
+                    format!("flat: {:.2}° everywhere (no term in these factors is significant)", lo + 1.0);
+                c.draw_series(std::iter::once(Text::new(
+                    note,
+                    mid,
+                    TextStyle::from(("sans-serif", 13).into_font()).pos(
+                        plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Center,
+                            plotters::style::text_anchor::VPos::Center,
+                        ),
+                    ),
+                )))
+                .map_err(err(&path))?;
+            }
             c.draw_series(std::iter::once(Circle::new(
-                (to_a(opt[a]), to_b(opt[b])),
+                (fa.actual(opt[a]), fb.actual(opt[b])),
                 6,
                 WHITE.stroke_width(3),
             )))
+            .map_err(err(&path))?
+            .label("optimum")
+            .legend(|(x, y)| Circle::new((x, y), 5, BLACK.stroke_width(2)));
+            c.configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.8))
+                .draw()
+                .map_err(err(&path))?;
+            // The colour scale.
+            let mut bar = ChartBuilder::on(&right)
+                .margin_top(40)
+                .margin_bottom(55)
+                .margin_right(10)
+                .y_label_area_size(45)
+                .caption("angle (°)", ("sans-serif", 12))
+                .build_cartesian_2d(0.0..1.0, lo..hi)
+                .map_err(err(&path))?;
+            bar.configure_mesh()
+                .disable_x_axis()
+                .disable_mesh()
+                .y_labels(6)
+                .y_label_style(("sans-serif", 12))
+                .draw()
+                .map_err(err(&path))?;
+            let steps = 60;
+            bar.draw_series((0..steps).map(|k| {
+                let v0 = lo + (hi - lo) * k as f64 / steps as f64;
+                let v1 = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
+                Rectangle::new([(0.0, v0), (1.0, v1)], ramp((k as f64 + 0.5) / steps as f64).filled())
+            }))
             .map_err(err(&path))?;
             root.present().map_err(err(&path))?;
             drop(c);
+            drop(bar);
+            drop((left, right));
             drop(root);
             files.push(path);
         }
