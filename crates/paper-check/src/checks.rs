@@ -488,6 +488,7 @@ pub fn run_checks(d: &PaperData) -> Vec<Check> {
     optimum_checks(d, &mut out);
     gap_checks(d, &mut out);
     furrow_checks(d, &mut out);
+    site_checks(d, &mut out);
     out
 }
 
@@ -559,4 +560,66 @@ fn furrow_checks(d: &PaperData, out: &mut Vec<Check>) {
             )
         },
     });
+}
+
+/// The three sites' direct shear results (its Fig. 5 and conclusion 1)
+/// against what its text says of them: "only the soil of Duchang County
+/// has a great internal friction and less cohesion", and "there is no
+/// difference in three locations".
+fn site_checks(d: &PaperData, out: &mut Vec<Check>) {
+    let site = |k: &str| -> Option<Vec<(String, f64)>> {
+        let m = d.scalars.other.get(k)?.as_object()?;
+        Some(m.iter().filter_map(|(n, v)| Some((n.clone(), v.as_f64()?))).collect())
+    };
+    let (Some(phi), Some(c)) = (site("friction_angles_deg"), site("cohesion_n")) else { return };
+    let Some(duchang) = phi.iter().find(|(n, _)| n == "duchang").map(|p| p.1) else { return };
+    let by = |v: &[(String, f64)], max: bool| {
+        v.iter().cloned().reduce(|a, b| if (b.1 > a.1) == max { b } else { a }).expect("three sites")
+    };
+    let (hi_phi, lo_c) = (by(&phi, true), by(&c, false));
+    let duchang_c = c.iter().find(|(n, _)| n == "duchang").map_or(f64::NAN, |p| p.1);
+    out.push(
+        Check::compare_within(
+            "sites.greatest_friction",
+            "the friction angle (°) of the site the text names as the one of great internal friction (Duchang) \
+             against the greatest of the three",
+            duchang,
+            hi_phi.1,
+            0.005,
+            "",
+        )
+        .because(if hi_phi.0 == "duchang" {
+            "Duchang has the greatest friction angle, as the text says".into()
+        } else {
+            format!(
+                "the text names Duchang (33.22°, cohesion {duchang_c} N) as the soil of great friction and less \
+                 cohesion; its own numbers give both to {} ({:.2}°, {} N, the least cohesion {} N at {})",
+                hi_phi.0, hi_phi.1, c.iter().find(|(n, _)| *n == hi_phi.0).map_or(f64::NAN, |p| p.1), lo_c.1, lo_c.0
+            )
+        }),
+    );
+    let span = |v: &[(String, f64)]| by(v, true).1 - by(v, false).1;
+    let mean = |v: &[(String, f64)]| v.iter().map(|p| p.1).sum::<f64>() / v.len() as f64;
+    // Σ (x − mean)² at unit uncertainty: χ² of one value fitted to all.
+    let scatter = |v: &[(String, f64)]| v.iter().map(|p| (p.1 - mean(v)).powi(2)).sum::<f64>();
+    let chi2 = scatter(&phi) + scatter(&c);
+    out.push(Check::cannot(
+        "sites.no_difference",
+        "\"no difference in three locations\" (friction angle and cohesion)",
+        None,
+        &format!(
+            "no uncertainty or replicate count is printed for the shear tests, so the claim cannot be tested; the \
+             friction angles span {:.2}° and the cohesions {:.2} N ({:.0} % of their mean): at the ±1° and ±1 N that \
+             data/measurements/paper.json assumes, one soil fits the six values at χ² = {:.1} on 4 degrees of \
+             freedom at best (its mean at each; p = {:.1e}), so the measurement set's three sites cannot be one \
+             soil unless their uncertainties are {:.1} times that",
+            span(&phi),
+            span(&c),
+            100.0 * span(&c) / mean(&c),
+            chi2,
+            // P(χ²₄ ≥ x) = e^(−x/2)(1 + x/2).
+            (-0.5 * chi2).exp() * (1.0 + 0.5 * chi2),
+            (chi2 / 4.0).sqrt(),
+        ),
+    ));
 }

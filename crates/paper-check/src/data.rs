@@ -37,7 +37,7 @@ pub enum DataError {
 }
 
 /// Table 3.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Table3 {
     /// Factor letters.
     pub factors: Vec<String>,
@@ -48,7 +48,7 @@ pub struct Table3 {
 }
 
 /// A Table 4 row.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Table4Row {
     /// Factor letter.
     pub factor: String,
@@ -63,7 +63,7 @@ pub struct Table4Row {
 }
 
 /// Table 5.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Table5 {
     /// Column names.
     pub columns: Vec<String>,
@@ -72,7 +72,7 @@ pub struct Table5 {
 }
 
 /// A Table 7 row; `p` may be a number or a string such as "<0.0001".
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Table7Row {
     /// Source of variation.
     pub source: String,
@@ -92,7 +92,7 @@ pub struct Table7Row {
 }
 
 /// The line under Table 7.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Table7Stats {
     /// R².
     pub r_squared: f64,
@@ -105,7 +105,7 @@ pub struct Table7Stats {
 }
 
 /// Eq. 7 as printed.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Equation7 {
     /// What the transcription lost.
     pub note: String,
@@ -116,7 +116,7 @@ pub struct Equation7 {
 }
 
 /// Scalars reported in the text.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Scalars {
     /// Measured angle of repose (°).
     pub measured_angle_deg: f64,
@@ -138,7 +138,7 @@ pub struct Scalars {
 }
 
 /// Everything in `data/paper/`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PaperData {
     /// Table 3.
     pub table3_plackett_burman_runs: Table3,

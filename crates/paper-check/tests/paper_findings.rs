@@ -98,3 +98,20 @@ fn no_simulation_of_the_paper_comes_near_its_measured_angle() {
     assert!(g.reason.contains("47 simulated angles") && g.reason.contains("87.09"), "{}", g.reason);
     assert!(g.reason.contains("18 are 90°"), "{}", g.reason);
 }
+
+/// The text names Duchang as the soil of great friction and less cohesion;
+/// the printed numbers give both to Poyang.
+#[test]
+fn the_text_names_the_wrong_site_for_great_friction() {
+    let c = checks();
+    let s = get(&c, "sites.greatest_friction");
+    assert_eq!(s.paper, Some(33.22));
+    assert_eq!(s.ours, Some(38.61));
+    assert_eq!(s.verdict, Verdict::NotReproduced);
+    assert!(s.reason.contains("poyang"), "{}", s.reason);
+    let n = get(&c, "sites.no_difference");
+    assert_eq!(n.verdict, Verdict::CannotCheck);
+    assert!(n.reason.contains("5.39°") && n.reason.contains("5.13 N"), "{}", n.reason);
+    // 19.33 from the friction angles, 13.42 from the cohesions.
+    assert!(n.reason.contains("χ² = 32.8"), "{}", n.reason);
+}
