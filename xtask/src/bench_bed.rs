@@ -1,4 +1,4 @@
-//! `cargo xtask bench-bed`: the benchmark of `shared/bench/bed.md`, as JSON.
+//! `cargo xtask bench-bed`: the benchmark of `bench/bed/README.md`, as JSON.
 //!
 //! By default it builds `dem-bench-bed` (release) and runs the bed there, a
 //! process holding only the engine, so that its peak RSS is the engine's
@@ -38,7 +38,7 @@ pub struct BenchBed {
     paired: bool,
     /// The pair loop's kernel: `auto` evaluates the standard law's contacts
     /// four at a time on CPUs with AVX2, `scalar` one at a time (the same
-    /// bits; `scalar` is the gauge of the timings before session 23).
+    /// bits; `scalar` is the reference the lanes are timed against).
     #[arg(long, value_enum, default_value_t = Kernel::Auto)]
     kernel: Kernel,
     /// Run the bed inside this process instead of `dem-bench-bed` (the

@@ -29,8 +29,7 @@ impl Level {
 /// Reads a JSON file as `T`; errors name the file and say it is not a `what`.
 pub fn load_json<T: serde::de::DeserializeOwned>(p: &std::path::Path, what: &str) -> anyhow::Result<T> {
     use anyhow::Context;
-    let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("{}: not a {what}", p.display()))
+    calibration::read_json(p).with_context(|| format!("{}: not a {what}", p.display()))
 }
 
 /// Reads a soil model JSON (`scenarios::SoilModel`), or the paper's

@@ -1,5 +1,5 @@
 //! Criterion benches: the broad phase (neighbour-list rebuild) and one full
-//! step of the 8 000-particle bed of `shared/bench/bed.md`.
+//! step of the 8 000-particle bed of `bench/bed/README.md`.
 #![allow(missing_docs)] // criterion_group! generates undocumented items.
 
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -1,4 +1,4 @@
-//! The bed benchmark of `shared/bench/bed.md`, shared by `cargo xtask
+//! The bed benchmark of `bench/bed/README.md`, shared by `cargo xtask
 //! bench-bed`, the `dem-bench-bed` binary it runs and the criterion
 //! benches.
 //!

@@ -3,8 +3,8 @@
 //!
 //! On a shared host the load comes and goes in bursts of seconds to
 //! minutes: two separate bed runs, one on each thread count, can differ by
-//! 40 % for the host alone (session 17: one thread 10.6-15.0 s for the
-//! same run within the hour), which buries a question like "is two threads
+//! 40 % for the host alone (one thread 10.6-15.0 s for the same run
+//! within an hour has been seen), which buries a question like "is two threads
 //! 1.8 times one". Here one settled bed is run in segments, each segment
 //! on one thread count then the next segment on the other (the order
 //! swapped every segment, so a slow drift in the host's speed falls on

@@ -281,7 +281,7 @@ pub(crate) struct Window<'a> {
 /// blocks heaviest first ([`crate::parallel::run_graph`]). Blocks differ in
 /// work: on the 8 000 bed the bottom block took 1.8 times as long as the
 /// top full one while their neighbour entries were within 4 % of each
-/// other. Traced there (session 12, 2 threads, share of the pair loop's
+/// other. Traced there (2 threads, share of the pair loop's
 /// time the threads were busy): two phases with a barrier, 8 blocks, 86 %;
 /// this order, 8 blocks (R = 1) 90-92 %, 16 blocks (R = 2) 94-97 %, 32 blocks
 /// (R = 4) 96 %.

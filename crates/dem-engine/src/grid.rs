@@ -87,8 +87,7 @@ impl Grid {
     /// in a domain 0.29 m high) the default (height slowest) gave pair
     /// spans of 2 048 indices, and the run went only 1.55 times as fast on
     /// two threads as on one; along the length the spans are half that and
-    /// the pair loop goes 1.90 times as fast (`docs/collapse-fidelity.md`,
-    /// session 20).
+    /// the pair loop goes 1.90 times as fast (`docs/collapse-fidelity.md`).
     pub fn adapt_order(&mut self, positions: &[Vec3]) {
         self.order = default_order(self.dims, self.periodic);
         if positions.is_empty() {
@@ -157,7 +156,7 @@ impl Grid {
         // placing) rather than kept in a list that would be freed here, and
         // the placing pass runs backwards through `cell_start` so that no
         // copy of it is needed either (large blocks freed at each rebuild
-        // raise glibc's mmap threshold: `docs/benchmarks.md`, session 20).
+        // raise glibc's mmap threshold: `docs/benchmarks.md`).
         let n_cells = self.len();
         let mut start = std::mem::take(&mut self.cell_start);
         let mut sorted = std::mem::take(&mut self.sorted);

@@ -265,7 +265,7 @@ thread_local! {
     /// size; the blocks then come from heaps that keep what they free (this
     /// scratch, the re-sort's maps and a full rebuild's old blocks, freed,
     /// cost 50 B a particle of peak RSS on the 64 000 Hertz bed:
-    /// `docs/benchmarks.md`, session 20). The price is one block's rows a
+    /// `docs/benchmarks.md`). The price is one block's rows a
     /// thread.
     static BUILD_SCRATCH: RefCell<(Vec<u32>, BlockRows)> = RefCell::new((Vec::with_capacity(32), BlockRows::default()));
 }
@@ -627,7 +627,7 @@ fn split_cover(cover: usize, n: usize, min_block: usize) -> (usize, usize) {
 /// (pair spans up to 1 024 indices) one block of 1 024 per reach gave
 /// 8 blocks and its two threads were busy 90-92 % of the pair loop's time,
 /// blocks of 512 reaching two blocks 94-97 %, blocks of 256 reaching four
-/// 96 % (traced, session 12).
+/// 96 % (traced).
 pub const TARGET_BLOCKS: usize = 16;
 
 /// A history with its vectors negated: the same contact seen from j.

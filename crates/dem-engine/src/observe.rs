@@ -96,7 +96,7 @@ impl TimeSeries {
 /// normal, so in a settled bed some grains keep spinning in place while
 /// nothing moves. Measured on a quick 50 MPa collapse fill: rotation held
 /// about 80 % of the total kinetic energy at the end of settling.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SettleDetector {
     /// Threshold on the mean kinetic energy per particle (J). Default: 1e-10

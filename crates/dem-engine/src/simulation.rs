@@ -153,7 +153,7 @@ impl<L: ContactLaw> Simulation<L> {
     /// no large temporary block (glibc's allocator raises the size above
     /// which it maps blocks to the largest mapped block freed, after which
     /// the engine's arrays come from heaps that keep what they free:
-    /// `docs/benchmarks.md`, session 20).
+    /// `docs/benchmarks.md`).
     pub fn extend_particles<I>(&mut self, specs: I) -> Result<Range<u64>, EngineError>
     where
         I: IntoIterator<Item = ParticleSpec>,
@@ -451,7 +451,7 @@ impl<L: ContactLaw> Simulation<L> {
         // buffer kept between rebuilds: a list of 4 bytes a particle freed
         // at each re-sort raises glibc's mmap threshold above the engine's
         // large arrays, which then come from heaps that keep what they free
-        // (`docs/benchmarks.md`, session 20). Removal, rare, may allocate.
+        // (`docs/benchmarks.md`). Removal, rare, may allocate.
         let mut new_of_old = std::mem::take(&mut self.new_of_old);
         let mut kept: Option<Vec<u32>> = None;
         if let Some(keep) = removed {

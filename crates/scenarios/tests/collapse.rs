@@ -420,8 +420,13 @@ fn shipped_collapse_configs_are_valid() {
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
-        let c: CollapseConfig = serde_json::from_str(&std::fs::read_to_string(&path).unwrap())
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        // The files name their schema ("$schema", for editors); the type
+        // refuses unknown fields, so it is taken off as the loader does.
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("$schema");
+        let c: CollapseConfig =
+            serde_json::from_value(v).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         c.validate().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         n += 1;
     }

@@ -167,7 +167,14 @@ fn cohesion_from_reads_as_the_fill_when_omitted_and_is_written_only_when_set() {
 #[test]
 fn shipped_shear_files_are_valid() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/shear");
-    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    // The files name their schema ("$schema", for editors); the types refuse
+    // unknown fields, so it is taken off as the project's loader does.
+    let read = |name: &str| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(name)).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("$schema");
+        v.to_string()
+    };
     let c: ShearConfig = serde_json::from_str(&read("steel_box_pi_test.json")).unwrap();
     c.validate().unwrap();
     assert_eq!(c.box_material, Some(dem_contact::Material::steel()));

@@ -1,4 +1,4 @@
-//! `dem-bench-bed`: the bed benchmark of `shared/bench/bed.md` in a process
+//! `dem-bench-bed`: the bed benchmark of `bench/bed/README.md` in a process
 //! of its own (the engine and the bed only), printing one JSON object.
 //! `cargo xtask bench-bed` builds and runs it; see
 //! [`dem_engine::bench_bed`] for why the benchmark has its own binary.
