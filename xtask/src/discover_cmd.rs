@@ -93,6 +93,14 @@ pub struct DiscoverArgs {
     /// Skip the rival search (and so the proposals).
     #[arg(long)]
     no_rivals: bool,
+    /// Slack of the rival screen (AIC units): a swap whose first-order
+    /// ΔAIC exceeds the margin by more than this, or than the first-order
+    /// error on the effect it replaces, is not refitted.
+    #[arg(long, default_value_t = 4.0, conflicts_with = "refit_every_rival")]
+    rival_screen: f64,
+    /// Refit every swap of the rival search (no first-order screen).
+    #[arg(long)]
+    refit_every_rival: bool,
     /// Relative uncertainty with which you would measure a proposed
     /// experiment (one standard deviation).
     #[arg(long, default_value_t = 0.03)]
@@ -149,7 +157,7 @@ pub struct Synth {
     angle_noise: f64,
     /// Smallest noise on a stress (Pa): the load cell's resolution over the
     /// sample's area. The default, 200 Pa, suits a shear box at 100-400 kPa;
-    /// tests at a few kPa need a finer one (`docs/discovery.md`).
+    /// tests at a few kPa need a finer one (`docs/guides/discover.md`).
     #[arg(long, default_value_t = 200.0)]
     stress_floor_pa: f64,
     /// Output measurement file.
@@ -257,6 +265,7 @@ pub fn discover(args: DiscoverArgs) -> anyhow::Result<()> {
             },
             rivals: !args.no_rivals,
             rival_margin: args.rival_margin,
+            rival_screen: (!args.refit_every_rival).then_some(args.rival_screen),
             propose: ProposeOptions {
                 uncertainty: Noise {
                     relative: args.proposal_relative,

@@ -1,4 +1,4 @@
-//! The two-hidden-effects study of `docs/discovery.md`: every pair of the
+//! The two-hidden-effects study of `docs/guides/discover.md`: every pair of the
 //! built-in candidates hidden at once in the five-experiment plan, twenty
 //! noise seeds each, on the closed-form surrogate; prints one markdown row
 //! per pair (how often the final set of effects equals the truth, and what

@@ -6,7 +6,7 @@
 //! is known exactly, as `calibration::SyntheticAngle` does for the
 //! calibration pipeline. Its formulas are not a soil model to trust; they
 //! are chosen so that each effect leaves the kind of signature the real
-//! one does (documented per effect in `docs/discovery.md`):
+//! one does (documented per effect in `docs/guides/discover.md`):
 //!
 //! * friction μ raises the internal friction everywhere,
 //!   tan φ = 0.3 + 0.5μ/(1 + μ); rolling friction μ_r mostly steepens

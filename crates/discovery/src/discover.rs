@@ -60,6 +60,11 @@ pub struct DiscoverOptions {
     /// The evidence margin for rivals, in AIC units (`rivals.rs`).
     /// Default: 2.
     pub rival_margin: f64,
+    /// The rival screen's slack in AIC units (`rivals.rs`): a swap whose
+    /// first-order ΔAIC exceeds the margin by more than this (or than the
+    /// first-order error on the effect it replaces, if larger) is not
+    /// refitted. `None`: every swap is refitted. Default: 4.
+    pub rival_screen: Option<f64>,
     /// The experiments proposed where rivals remain.
     pub propose: ProposeOptions,
 }
@@ -73,6 +78,7 @@ impl Default for DiscoverOptions {
             restarts: 1,
             rivals: true,
             rival_margin: 2.0,
+            rival_screen: Some(4.0),
             propose: ProposeOptions::default(),
         }
     }
@@ -341,8 +347,15 @@ pub fn discover(
             break reason;
         }
         searched.insert(form.clone());
-        let (report, better) =
-            search_rivals(&mut book, &step.fit, &tested, &candidates, registry, opts.rival_margin)?;
+        let (report, better) = search_rivals(
+            &mut book,
+            &step.fit,
+            &tested,
+            &candidates,
+            registry,
+            opts.rival_margin,
+            opts.rival_screen.unwrap_or(f64::INFINITY),
+        )?;
         // A rival counts as better only beyond rounding: two forms that both
         // fit exactly tie, and the first found stays.
         let beyond = |b: &FitReport| {

@@ -8,7 +8,7 @@
 //! says so (`EffectInfo::excludes`: EEPA replaces JKR and plastic
 //! unloading); the search never combines them. A user adds an effect written in their own
 //! crate by implementing [`UserEffect`] and registering it in a
-//! [`Registry`] (`docs/tutorial-user-effect.md`).
+//! [`Registry`] (`docs/guides/user-effect.md`).
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -118,7 +118,7 @@ pub fn builtin_effects() -> Vec<EffectInfo> {
             // Down to −0.9: with the base models' friction up to 1.0 the wall
             // may go to zero (the model clamps μ + Δμ_w at 0). At −0.45 a
             // smooth wall's refit (μ 0.56, truth 0.5 over μ_w 0.1) sat on
-            // the bound with χ² falling beyond it (`docs/discovery.md`).
+            // the bound with χ² falling beyond it (`docs/guides/discover.md`).
             (-0.9, 0.6),
             true,
             "particle-wall friction differing from particle-particle friction by this offset",

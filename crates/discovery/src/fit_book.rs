@@ -9,6 +9,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use crate::diagnose::{diagnose, DiagnoseOptions, Diagnosis};
 use crate::effects::Registry;
 use crate::error::DiscoveryError;
 use crate::fit::{evaluate, fit, FitOptions, FitReport};
@@ -87,6 +88,16 @@ impl<'a> FitBook<'a> {
         self.points += f.points_evaluated;
         self.record(&f);
         Ok(self.fits[&model.effect_set()].clone())
+    }
+
+    /// The score tests of `candidates` at the fitted form `at` (no
+    /// confirming refits): each candidate's first-order χ² after adding it.
+    /// Costs one point per candidate and one for `at` itself.
+    pub fn scores(&mut self, at: &FitReport, candidates: &[String]) -> Result<Diagnosis, DiscoveryError> {
+        let opts = DiagnoseOptions { candidates: candidates.to_vec(), confirm_top: 0, ..Default::default() };
+        let d = diagnose(self.sim, self.set, at, self.registry, &opts)?;
+        self.points += 1 + d.ranked.len();
+        Ok(d)
     }
 
     /// Simulation points evaluated by the book's own fits so far (each

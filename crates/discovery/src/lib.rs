@@ -49,6 +49,6 @@ pub use measurement::{Conditions, Experiment, Measured, MeasurementSet, Observat
 pub use model_spec::{soil_model, FreeParameter, ModelSpec, ParamSet};
 pub use propose::{propose, Proposal, ProposeOptions};
 pub use removal::RemovalTest;
-pub use rivals::{Rival, RivalReport};
+pub use rivals::{Rival, RivalReport, Screened};
 pub use simulate::{extract, predict, Batch, Engine, FnSimulator, Prediction, Simulator};
 pub use synth::{synth, Noise};

@@ -1,7 +1,7 @@
 //! A measurement set as data: experiments (a scenario with its conditions)
 //! and their observables, each with a unit, a value and an uncertainty,
 //! and replicates where there are any. The format is documented in
-//! `docs/measurements.md`; [`MeasurementSet::load`] validates a file and
+//! `docs/guides/measurements.md`; [`MeasurementSet::load`] validates a file and
 //! names the file, the experiment, the observable and the field of every
 //! problem.
 
@@ -74,7 +74,7 @@ pub struct Conditions {
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub side_walls: bool,
     /// Collapse: how the laboratory read the angle of repose, by name
-    /// (`line_fit`, `face`, `top_to_toe`; `docs/collapse.md`); the
+    /// (`line_fit`, `face`, `top_to_toe`; `docs/reference/scenarios/collapse.md`); the
     /// simulated `angle_of_repose` is read the same way (applied). Default:
     /// `line_fit`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -92,7 +92,7 @@ pub struct Conditions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Measured {
-    /// Observable name, one the scenario produces (`docs/measurements.md`).
+    /// Observable name, one the scenario produces (`docs/guides/measurements.md`).
     pub name: String,
     /// Unit of the value(s); must be the scenario's.
     pub unit: String,

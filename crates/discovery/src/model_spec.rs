@@ -1,5 +1,5 @@
 //! A model as data: the effects it contains, its parameters, which are free
-//! (with their ranges) and which are fixed. `docs/measurements.md` shows
+//! (with their ranges) and which are fixed. `docs/guides/measurements.md` shows
 //! the format; [`ModelSpec::load`] validates a file against the effects of
 //! a [`Registry`].
 

@@ -6,7 +6,7 @@
 //! point carries its own seed-to-seed scatter and χ² is rugged on the
 //! scale of a standard error. Levenberg-Marquardt accepts a step only when
 //! χ² falls, so it ends on the luckiest point it saw, which is biased (the
-//! engine runs of `docs/discovery.md` ended short of the minimum, with the
+//! engine runs of `docs/guides/discover.md` ended short of the minimum, with the
 //! truth fitting the data better than the fit). A regression over many
 //! points averages the scatter out of both the residuals at the centre
 //! and their slopes, and its Gauss-Newton step is taken whether or not the
@@ -25,7 +25,7 @@
 //! finite differences (on the engine's `test` heap and oedometer, a design
 //! 4 % of the range wide walked a fitted plasticity from 0.28 to 0.53,
 //! past the truth 0.4; at 10 % it stayed at 0.29 with an interval that held
-//! the truth: `docs/discovery.md`). Rounds stop when every |d_k| is
+//! the truth: `docs/guides/discover.md`). Rounds stop when every |d_k| is
 //! below r_k/4 or after `rounds`; the estimate is then c + d.
 
 use nalgebra::{DMatrix, DVector};

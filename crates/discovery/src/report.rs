@@ -472,6 +472,24 @@ pub fn conclusion_markdown(r: &DiscoverReport) -> String {
         for why in &rv.skipped {
             md += &format!("\nSkipped: {why}.\n");
         }
+        if !rv.screened.is_empty() {
+            md += "\nScreened out without a refit (first-order ΔAIC beyond the margin plus the tolerance): ";
+            md += &rv
+                .screened
+                .iter()
+                .map(|x| {
+                    format!(
+                        "{} ({}, ΔAIC ≈ {:+.1}, tolerance {:.1})",
+                        describe(&x.effects),
+                        x.change,
+                        x.predicted_delta_aic,
+                        x.tolerance
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; ");
+            md += ".\n";
+        }
     }
     if !r.proposals.is_empty() {
         md += "\n### The experiments that would tell the rivals apart\n\n";

@@ -20,6 +20,18 @@
 //!
 //! The effects that the best form and every rival share are established;
 //! the others are open: these experiments cannot tell them apart.
+//!
+//! A swap is screened before it is refitted (on the engine a refit is
+//! hundreds of runs): at the fit without the effect, each candidate's
+//! score test predicts its χ² to first order (`diagnose.rs`). A swap whose
+//! predicted ΔAIC exceeds the margin by more than the screen's tolerance is
+//! listed as screened out, not refitted. The tolerance is the larger of the
+//! stated slack (`DiscoverOptions::rival_screen`, 4 AIC units by default)
+//! and the first-order prediction's own error on the effect being swapped
+//! (its predicted χ² at the reduced fit against the best form's refitted
+//! χ²): the linearisation is trusted only as far as it was right there.
+//! The screen costs one point per candidate and effect, the price of one
+//! diagnosis, where refitting every swap costs a fit each.
 
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +75,20 @@ impl Rival {
     }
 }
 
+/// A swap the screen did not refit: its first-order prediction lies
+/// beyond the margin by more than the tolerance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Screened {
+    /// Its effects.
+    pub effects: Vec<String>,
+    /// How it differs from the best form.
+    pub change: String,
+    /// Its first-order AIC minus the best form's.
+    pub predicted_delta_aic: f64,
+    /// The tolerance it was held to (AIC units).
+    pub tolerance: f64,
+}
+
 /// The outcome of the rival search.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RivalReport {
@@ -78,6 +104,9 @@ pub struct RivalReport {
     pub rejected: Vec<Rival>,
     /// Forms that could not be refitted, and why.
     pub skipped: Vec<String>,
+    /// Swaps the first-order screen ruled out without a refit.
+    #[serde(default)]
+    pub screened: Vec<Screened>,
     /// Effects in the best form and every rival (the search's own
     /// additions; the starting model's effects are the user's choice).
     pub established: Vec<String>,
@@ -92,8 +121,10 @@ pub struct RivalReport {
 }
 
 /// The alternatives to `best`: each effect of `under_test` removed, and
-/// swapped for each of `candidates` the form lacks. Returns the report,
-/// and a fit of lower AIC than `best` when the search found one.
+/// swapped for each of `candidates` the form lacks, each swap screened
+/// first with tolerance `screen` (infinite: every swap refitted). Returns
+/// the report, and a fit of lower AIC than `best` when the search found
+/// one.
 pub(crate) fn search_rivals(
     book: &mut FitBook<'_>,
     best: &FitReport,
@@ -101,16 +132,20 @@ pub(crate) fn search_rivals(
     candidates: &[String],
     registry: &Registry,
     margin: f64,
+    screen: f64,
 ) -> Result<(RivalReport, Option<FitReport>), DiscoveryError> {
     let points_before = book.points();
+    let best_aic = Rival::of(best, String::new()).aic;
     let mut found: Vec<(Rival, FitReport)> = Vec::new();
     let mut skipped = Vec::new();
+    let mut screened = Vec::new();
     for name in under_test {
         let info = registry
             .effect(name)
             .ok_or_else(|| DiscoveryError::Refused(format!("unknown effect \"{name}\"")))?;
         let reduced = book.fit(&best.model.without_effect(&info)?)?;
         found.push((Rival::of(&reduced, format!("without {name}")), reduced.clone()));
+        let mut swaps = Vec::new();
         for c in candidates.iter().filter(|c| !best.model.effects.contains(c)) {
             let cinfo = registry
                 .effect(c)
@@ -123,8 +158,44 @@ pub(crate) fn search_rivals(
                 skipped.push(why);
                 continue;
             }
+            swaps.push((c.clone(), swapped));
+        }
+        // First-order χ² of each swap (and of the effect itself, whose
+        // refitted χ² is known: the screen's own error) at the reduced fit.
+        let predicted: Vec<(String, f64)> = if screen.is_finite() && !swaps.is_empty() {
+            let mut names: Vec<String> = swaps.iter().map(|(c, _)| c.clone()).collect();
+            names.push(name.clone());
+            book.scores(&reduced, &names)?
+                .ranked
+                .iter()
+                .filter(|t| t.error.is_none() && t.predicted_chi2.is_finite())
+                .map(|t| (t.effect.name.clone(), t.predicted_chi2))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let own_error = predicted
+            .iter()
+            .find(|(c, _)| c == name)
+            .map_or(f64::INFINITY, |(_, chi2)| (chi2 - best.comparison.chi2).abs());
+        let tolerance = screen.max(own_error);
+        for (c, swapped) in swaps {
+            let change = format!("{c} in place of {name}");
+            let first_order = predicted.iter().find(|(n, _)| *n == c).map(|(_, chi2)| *chi2);
+            if let Some(chi2) = first_order {
+                let delta = chi2 + 2.0 * swapped.free.len() as f64 - best_aic;
+                if delta > margin + tolerance {
+                    screened.push(Screened {
+                        effects: swapped.effects.clone(),
+                        change,
+                        predicted_delta_aic: delta,
+                        tolerance,
+                    });
+                    continue;
+                }
+            }
             let f = book.fit(&swapped)?;
-            found.push((Rival::of(&f, format!("{c} in place of {name}")), f));
+            found.push((Rival::of(&f, change), f));
         }
         // An effect that replaces several (EEPA: JKR and plastic unloading)
         // is weighed against all of them together, the two-for-one swap a
@@ -190,9 +261,28 @@ pub(crate) fn search_rivals(
         }
     }
     let conclusion = conclusion(&me, &rivals, &established, &open, margin);
+    // A form reached both by a refit and by a screened swap is listed once,
+    // as refitted.
+    screened.retain(|s| {
+        let key: std::collections::BTreeSet<String> = s.effects.iter().cloned().collect();
+        !seen.contains(&key)
+    });
+    screened.sort_by(|a, b| a.predicted_delta_aic.total_cmp(&b.predicted_delta_aic));
+    screened.dedup_by(|a, b| {
+        a.effects.iter().collect::<std::collections::BTreeSet<_>>()
+            == b.effects.iter().collect::<std::collections::BTreeSet<_>>()
+    });
     let rule = format!(
         "AIC = χ² + 2k with the uncertainties known; forms within ΔAIC ≤ {margin} of the best are not \
-         distinguishable with these experiments"
+         distinguishable with these experiments{}",
+        if screen.is_finite() {
+            format!(
+                "; a swap whose first-order ΔAIC exceeds {margin} by more than max({screen}, the first-order \
+                 error on the effect it replaces) is not refitted"
+            )
+        } else {
+            String::new()
+        }
     );
     Ok((
         RivalReport {
@@ -202,6 +292,7 @@ pub(crate) fn search_rivals(
             rivals,
             rejected,
             skipped,
+            screened,
             established,
             open,
             conclusion,

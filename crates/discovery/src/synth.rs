@@ -39,7 +39,7 @@ pub struct PlannedExperiment {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannedObservable {
-    /// Name (see `docs/measurements.md`).
+    /// Name (see `docs/guides/measurements.md`).
     pub name: String,
     /// Stations, for a profile.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -110,7 +110,7 @@ fn each_hidden_effect_is_ranked_first_added_and_recovered() {
 /// 0.74 only, so 20 seeds cannot check the level; 400 can. Measured: 16 of
 /// 400 data sets (4.0 %) raise an alarm at α = 5 %, and the score
 /// statistics have mean 0.06 and variance 1.02 (standard normal under the
-/// null). The first 20 seeds (100-119 in `docs/discovery.md`) give 2.
+/// null). The first 20 seeds (100-119 in `docs/guides/discover.md`) give 2.
 #[test]
 fn no_hidden_effect_false_alarm_rate_is_the_stated_level() {
     let reg = Registry::new();
@@ -170,7 +170,7 @@ fn one_angle_cannot_pin_two_parameters_and_the_fit_says_so() {
 }
 
 /// Plasticity hidden in a heap alone is absorbed by friction (as on the
-/// engine, `docs/discovery.md`); with a confined compression test beside
+/// engine, `docs/guides/discover.md`); with a confined compression test beside
 /// the heap its rebound gives it away: found first, added, recovered.
 #[test]
 fn plasticity_is_found_once_a_compression_test_joins_the_heap() {
@@ -220,7 +220,7 @@ fn plasticity_is_found_once_a_compression_test_joins_the_heap() {
 /// added, both frictions recovered. On the surrogate the walls are found
 /// without the plate too (its walled heap's 1/width term gives them away;
 /// measured: friction se 0.052 without the plate, 0.032 with it); the
-/// engine's runs are in `docs/discovery.md`. This checks the surrogate's
+/// engine's runs are in `docs/guides/discover.md`. This checks the surrogate's
 /// wall friction test and the plan file.
 #[test]
 fn slick_walls_are_found_with_a_wall_friction_test_in_the_plan() {

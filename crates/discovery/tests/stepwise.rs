@@ -2,7 +2,7 @@
 //! them apart, on the closed-form surrogate (`discovery::closed_form`),
 //! where the truth is exact and a whole `discover` costs milliseconds.
 //! The full study behind these checks (ten pairs, twenty seeds) is in
-//! `docs/discovery.md`.
+//! `docs/guides/discover.md`.
 
 use std::path::Path;
 
@@ -166,6 +166,62 @@ fn rivals_are_listed_and_the_proposed_experiment_resolves_them() {
     assert!(rv2.rivals.is_empty(), "{}", rv2.conclusion);
     assert_eq!(rv2.established, vec!["capillary_bridge".to_string()]);
     assert!(r2.proposals.is_empty());
+}
+
+/// The first-order screen of the rival search refits fewer forms and
+/// loses no rival: on the two-effect data of the five-experiment plan and
+/// on the tie of the heap scalars, the screened search reports the same
+/// rivals (within the margin) as the search that refits every swap, at a
+/// lower cost in simulation points, and every form it screens out is
+/// beyond the margin when refitted.
+#[test]
+fn the_rival_screen_loses_no_rival_and_costs_less() {
+    let reg = Registry::new();
+    let base = base(&reg);
+    let sim = ClosedForm::default();
+    let two = base
+        .with_effect(&reg.effect("jkr").unwrap(), 2.0)
+        .unwrap()
+        .with_effect(&reg.effect("capillary_bridge").unwrap(), 0.03)
+        .unwrap();
+    let tie = base.with_effect(&reg.effect("capillary_bridge").unwrap(), 0.03).unwrap();
+    let cases = [(two, "plan_five_test.json", 503), (tie, "plan_heap_scalars_test.json", 1)];
+    let mut screened_total = 0;
+    for (truth, file, seed) in cases {
+        let data = synth(&sim, &truth, &plan(file), seed, &Noise::default(), &reg).unwrap();
+        let screened = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
+        let full_opts = DiscoverOptions { rival_screen: None, ..Default::default() };
+        let full = discover(&sim, &data, &base, &reg, &full_opts).unwrap();
+        let (a, b) = (screened.rivals.as_ref().unwrap(), full.rivals.as_ref().unwrap());
+        let forms = |r: &RivalReport| -> Vec<Vec<String>> {
+            let mut v: Vec<Vec<String>> = r.rivals.iter().map(|x| sorted(x.effects.clone())).collect();
+            v.sort();
+            v
+        };
+        assert_eq!(forms(a), forms(b), "{file}: {} / {}", a.conclusion, b.conclusion);
+        assert!(b.screened.is_empty());
+        assert!(
+            a.points_evaluated < b.points_evaluated,
+            "{file}: {} vs {}",
+            a.points_evaluated,
+            b.points_evaluated
+        );
+        for s in &a.screened {
+            let refitted = b
+                .rejected
+                .iter()
+                .find(|r| sorted(r.effects.clone()) == sorted(s.effects.clone()))
+                .unwrap_or_else(|| panic!("{file}: {:?} refitted by the full search", s.effects));
+            assert!(
+                refitted.delta_aic > b.margin,
+                "{file}: {:?} screened at ΔAIC {}",
+                s.effects,
+                refitted.delta_aic
+            );
+        }
+        screened_total += a.screened.len();
+    }
+    assert!(screened_total > 0, "the screen ruled nothing out");
 }
 
 /// The false-alarm rate of the whole path (score tests, confirming refits,
