@@ -27,7 +27,7 @@ pub struct Calibrate {
     #[command(flatten)]
     runs: CampaignArgs,
     /// Write missing runs of the next stage as job files here and stop
-    /// (rerun after they ran, see docs/batch.md).
+    /// (rerun after they ran, see docs/guides/batch.md).
     #[arg(long)]
     emit_jobs: Option<PathBuf>,
     /// Print the effective config as JSON and exit (a template to edit).

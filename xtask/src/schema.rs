@@ -33,7 +33,7 @@ fn formats() -> Vec<(&'static str, &'static str, RootSchema)> {
     vec![
         (
             "measurement-set",
-            "a measurement set (`compare`, `fit`, `diagnose`, `discover`; docs/measurements.md)",
+            "a measurement set (`compare`, `fit`, `diagnose`, `discover`; docs/guides/measurements.md)",
             schema_for!(discovery::MeasurementSet),
         ),
         (
@@ -252,7 +252,23 @@ fn reference_page(all: &[(&str, &str, RootSchema)]) -> anyhow::Result<String> {
 }
 
 fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ").replace('|', "\\|")
+    without_rustdoc_links(&s.split_whitespace().collect::<Vec<_>>().join(" ")).replace('|', "\\|")
+}
+
+/// Rustdoc's intra-doc links (`[text](crate::Path)`) as their text: they
+/// mean nothing on a Markdown page.
+fn without_rustdoc_links(s: &str) -> String {
+    let mut out = String::new();
+    let mut rest = s;
+    while let Some(i) = rest.find("](crate::") {
+        let Some(open) = rest[..i].rfind('[') else { break };
+        let Some(close) = rest[i..].find(')') else { break };
+        out.push_str(&rest[..open]);
+        out.push_str(&rest[open + 1..i]);
+        rest = &rest[i + close + 1..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The table of an object schema's properties, or its alternatives.
@@ -357,5 +373,13 @@ mod tests {
         assert!(problems.iter().any(|p| p.contains("wrong_type.json")), "{text}");
         assert!(problems.iter().any(|p| p.contains("no_schema.json") && p.contains("names no")), "{text}");
         assert!(!problems.iter().any(|p| p.contains("good.json")), "{text}");
+    }
+
+    #[test]
+    fn rustdoc_links_become_their_text() {
+        assert_eq!(
+            without_rustdoc_links("as [`A::b`](crate::A::b), and [c](crate::c) or [d](https://x)."),
+            "as `A::b`, and c or [d](https://x)."
+        );
     }
 }

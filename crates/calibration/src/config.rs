@@ -193,9 +193,9 @@ pub struct CalibrationConfig {
     /// Measured angle of repose (degrees). Default: 53 (the paper's).
     pub target_angle_deg: f64,
     /// How the measured angle was read, and so how every simulated heap is
-    /// read (`line_fit`, `face`, `top_to_toe`; `docs/collapse.md`). It
+    /// read (`line_fit`, `face`, `top_to_toe`; `docs/reference/scenarios/collapse.md`). It
     /// replaces the collapse config's own. Default: `face`, the paper's
-    /// "new inclined surface" (the argument: `docs/collapse.md`).
+    /// "new inclined surface" (the argument: `docs/reference/scenarios/collapse.md`).
     pub angle_definition: AngleDefinition,
     /// The model every run starts from; factors override their parameter.
     /// Default: the paper's Table 1 (soil 1661 kg/m³, PMMA walls), soil-wall

@@ -39,7 +39,7 @@ pub enum CalibError {
     #[error(transparent)]
     Doe(#[from] doe::DoeError),
     /// Job files were written instead of running (batch mode).
-    #[error("stage {stage}: {count} runs written as job files to {dir}; run each with `cargo xtask run-job FILE` (a Slurm array, see docs/batch.md), then rerun this command")]
+    #[error("stage {stage}: {count} runs written as job files to {dir}; run each with `cargo xtask run-job FILE` (a Slurm array, see docs/guides/batch.md), then rerun this command")]
     JobsEmitted {
         /// The stage that needs them.
         stage: String,

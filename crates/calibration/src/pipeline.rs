@@ -133,7 +133,7 @@ fn findings(
                  {t}°, the simulations do not. The paper's own EDEM runs show the same jump (`cargo xtask \
                  paper-check`: none of its 47 simulated angles lies between 30.16° and 87.09°). The model lacks an \
                  effect that makes steep cohesive heaps (`cargo xtask diagnose` tests candidates), or the fidelity \
-                 cannot resolve them (docs/collapse-fidelity.md).",
+                 cannot resolve them (docs/explanations/collapse-fidelity.md).",
                 measured.len()
             ));
         }
@@ -178,7 +178,7 @@ pub fn fidelity_name(f: Fidelity) -> String {
 /// cost of the 50 mm one; with it the paper's campaign would take about
 /// twice its 15 min budget, an estimate from the per-run cost), and its
 /// verdict rests on the set-up that
-/// agrees with `paper` (`docs/collapse-fidelity.md`).
+/// agrees with `paper` (`docs/explanations/collapse-fidelity.md`).
 pub fn calibrate(cfg: &CalibrationConfig, fidelity: Fidelity, runner: &Runner) -> Result<Report, CalibError> {
     let verification = CollapseConfig::preset(fidelity);
     let design = CollapseConfig { cohesive_slice: None, ..verification.clone() };

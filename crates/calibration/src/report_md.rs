@@ -102,7 +102,7 @@ pub fn markdown_text(r: &Report) -> String {
             if run.box_width > d.box_width {
                 format!(
                     ": the optimum's JKR pull-off is {:.1} grain weights, where the narrower slice \
-                     does not reproduce the paper's box (docs/collapse-fidelity.md)",
+                     does not reproduce the paper's box (docs/explanations/collapse-fidelity.md)",
                     r.optimum.model.bond_number(d.particle_radius)
                 )
             } else {

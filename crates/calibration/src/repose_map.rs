@@ -345,7 +345,7 @@ pub fn markdown(map: &ReposeMap) -> String {
         s,
         "# Repose map\n\nThe collapse at `{}` fidelity, {} seeds a point, against the granular Bond number \
          (JKR pull-off over grain weight). A point is reproducible when at least {:.0} % of its seeds give a \
-         heap in {}-{}°. Angle definitions: `docs/collapse.md`.\n",
+         heap in {}-{}°. Angle definitions: `docs/reference/scenarios/collapse.md`.\n",
         map.fidelity,
         c.seeds,
         100.0 * c.reproducible_fraction,

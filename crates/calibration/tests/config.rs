@@ -64,7 +64,7 @@ fn an_unknown_angle_definition_names_the_file_and_the_choices() {
 #[test]
 fn the_angle_definition_is_read_by_name() {
     let mut v = serde_json::to_value(CalibrationConfig::default()).unwrap();
-    assert_eq!(v["angle_definition"], "face", "the paper's default (docs/collapse.md)");
+    assert_eq!(v["angle_definition"], "face", "the paper's default (docs/reference/scenarios/collapse.md)");
     v["angle_definition"] = "top_to_toe".into();
     let cfg: CalibrationConfig = serde_json::from_value(v).unwrap();
     assert_eq!(cfg.angle_definition, scenarios::AngleDefinition::TopToToe);

@@ -87,7 +87,7 @@ impl Grid {
     /// in a domain 0.29 m high) the default (height slowest) gave pair
     /// spans of 2 048 indices, and the run went only 1.55 times as fast on
     /// two threads as on one; along the length the spans are half that and
-    /// the pair loop goes 1.90 times as fast (`docs/collapse-fidelity.md`).
+    /// the pair loop goes 1.90 times as fast (`docs/explanations/collapse-fidelity.md`).
     pub fn adapt_order(&mut self, positions: &[Vec3]) {
         self.order = default_order(self.dims, self.periodic);
         if positions.is_empty() {

@@ -53,7 +53,7 @@ pub enum Fidelity {
     /// JKR pull-off exceeds 4.5 grain weights a 50 mm slice (4 000
     /// particles, flow for at most 3.0 s, settled and at rest from 1e-9 J
     /// a particle; `cohesive_slice`): the default for calibration
-    /// (agreement with `paper`: `docs/collapse-fidelity.md`).
+    /// (agreement with `paper`: `docs/explanations/collapse-fidelity.md`).
     Quick,
     /// A small periodic slice for CI.
     Test,
@@ -89,7 +89,7 @@ pub struct CollapseConfig {
     /// packing a grain reaches another's image only by overlapping that
     /// grain more, so the plane acts as a frictionless (cohesive) slip
     /// plane, and the half of the 50 mm cohesive slice read 3-4° low
-    /// (`docs/collapse-fidelity.md`). Default: false (and then not
+    /// (`docs/explanations/collapse-fidelity.md`). Default: false (and then not
     /// written, so the cache keys of configs without it are unchanged).
     #[serde(default, skip_serializing_if = "is_false")]
     pub symmetry_plane: bool,
@@ -112,7 +112,7 @@ pub struct CollapseConfig {
     /// (particles scaled with the width) and flows for up to `flow_time`.
     /// Needs `represented_width`; a wider slice than the box it stands for
     /// is the box itself. The `quick` preset: 50 mm and up to 3.0 s above
-    /// 4.5 grain weights (`docs/collapse-fidelity.md`: a 25 mm slice reads
+    /// 4.5 grain weights (`docs/explanations/collapse-fidelity.md`: a 25 mm slice reads
     /// 6° low at 5.5 grain weights and agrees at 3.9; 50 mm agrees at 5.5).
     /// Default: `None` (not written, so the cache keys of configs without
     /// it are unchanged).
@@ -199,7 +199,7 @@ pub struct CohesiveSlice {
     /// about 0.85 s (27.22°) and then jitters for another second at
     /// 2-8e-10 J, its measured angle wandering over 27.2-28.8° without a
     /// trend before the default threshold ends it (27.26°). Measured to agree with `paper`
-    /// (`docs/collapse-fidelity.md`). Default: `None` (the config's own;
+    /// (`docs/explanations/collapse-fidelity.md`). Default: `None` (the config's own;
     /// not written, so the cache keys of configs without it are
     /// unchanged).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -7,7 +7,7 @@
 //! plastic contact (`dem_contact::PlasticUnloading`, residual indentation
 //! λ_p·δ_max) gives back only about (1 − λ_p) of its indentation, whatever
 //! the friction, while a heap's slope or a shear strength cannot tell
-//! extra dissipation from lower friction (`docs/discovery.md`). EEPA-type
+//! extra dissipation from lower friction (`docs/guides/discover.md`). EEPA-type
 //! models are calibrated on this test in the literature for that reason.
 //!
 //! Set-up: the cell of the direct shear test (`sample_cell.rs`; the

@@ -75,7 +75,7 @@ pub struct ShearConfig {
     /// Integral time of the servo's PI law (s): the lid speed is
     /// `v_max · clamp(e + ∫e dt / T_i, −1, 1)`, which removes the lag of a
     /// purely proportional servo behind a sample that keeps contracting or
-    /// dilating (`docs/shear.md`). `None`: proportional only. Presets, and
+    /// dilating (`docs/reference/scenarios/shear.md`). `None`: proportional only. Presets, and
     /// when a file omits it: `None` (then not written).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub servo_integral_time: Option<f64>,
@@ -83,7 +83,7 @@ pub struct ShearConfig {
     pub control_every: u64,
     /// Settle detector after filling. Presets: spin counted
     /// (`rotation: true`), as before results version r11: the settling only
-    /// decides when the lid starts, and the figures `docs/shear.md` checks
+    /// decides when the lid starts, and the figures `docs/reference/scenarios/shear.md` checks
     /// were made so (with translation only, the `test` sample's servo error
     /// is 5.2 %, above the 5 % its check allows; not yet revalidated).
     pub settle: SettleDetector,
@@ -100,7 +100,7 @@ pub struct ShearConfig {
     /// on. A model without surface energy runs as with
     /// [`CohesionFrom::Fill`] whatever this says. Presets:
     /// [`CohesionFrom::Consolidated`] (results version r13;
-    /// `docs/shear.md`). When a file omits it: [`CohesionFrom::Fill`], then
+    /// `docs/reference/scenarios/shear.md`). When a file omits it: [`CohesionFrom::Fill`], then
     /// not written, so files made before the field read as they were made.
     #[serde(default, skip_serializing_if = "CohesionFrom::is_fill")]
     pub cohesion_from: CohesionFrom,
@@ -112,7 +112,7 @@ pub struct ShearConfig {
     /// sample's servo error is 5.3 %, past the 5 % its check allows; with
     /// the PI servo (`servo_integral_time`) it holds 1.7-2.1 %, but a
     /// cohesive sample does not peak higher at every stress within the
-    /// seed scatter (`docs/shear.md`; `data/shear/steel_box_pi_test.json`).
+    /// seed scatter (`docs/reference/scenarios/shear.md`; `data/shear/steel_box_pi_test.json`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub box_material: Option<Material>,
 }

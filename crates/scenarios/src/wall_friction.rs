@@ -8,7 +8,7 @@
 //! Why it is a scenario: a heap in a box and a shear box both carry the
 //! soil-wall friction mixed with the soil's own, and at the sizes the
 //! calibration can afford a slippery soil in a box looks like a rough soil
-//! between slick walls (`docs/discovery.md`). EDEM and LIGGGHTS users
+//! between slick walls (`docs/guides/discover.md`). EDEM and LIGGGHTS users
 //! calibrate the particle-wall friction apart, on the wall material,
 //! for that reason; this is that test.
 //!

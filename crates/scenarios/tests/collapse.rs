@@ -251,7 +251,7 @@ fn the_bond_number_is_the_pull_off_in_grain_weights() {
     let weight = 1661.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r * 9.81;
     let pull = 3.0 * std::f64::consts::PI * 0.5 * (r / 2.0);
     assert!((m.bond_number(r) - pull / weight).abs() < 1e-12);
-    // The sets of docs/collapse-fidelity.md: h (γ 0.35) 3.9, e (γ 0.5) 5.5.
+    // The sets of docs/explanations/collapse-fidelity.md: h (γ 0.35) 3.9, e (γ 0.5) 5.5.
     assert!((m.bond_number(r) - 5.52).abs() < 0.01, "{}", m.bond_number(r));
     m.soil_soil.surface_energy = 0.0;
     assert_eq!(m.bond_number(r), 0.0);

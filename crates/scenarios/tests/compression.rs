@@ -40,7 +40,7 @@ fn rebound(m: &SoilModel, cfg: &CompressionConfig, seed: u64) -> f64 {
 /// gives back (1 − λ_p) of its indentation: 0.6 at λ_p = 0.4. Friction
 /// (0.3 against 0.5) moves the rebound far less. Seeds 1 and 2 pooled
 /// (measured in the presets' steel cell: 0.614 and 0.962;
-/// `docs/compression.md`).
+/// `docs/reference/scenarios/compression.md`).
 #[test]
 fn plasticity_cuts_the_rebound_and_friction_does_not() {
     let cfg = ring();

@@ -51,7 +51,7 @@ fn cohesionless_spheres_shear_like_spheres() {
 /// pull-off (the JKR attraction grows as a^{3/2} with the contact radius),
 /// so the estimate bounds the gain from below. Poured cohesive (the fill),
 /// the same soil sheared within 1 kPa of the dry one at 40 kPa and its
-/// intercept fell (`docs/shear.md`).
+/// intercept fell (`docs/reference/scenarios/shear.md`).
 #[test]
 fn cohesion_switched_on_after_consolidation_strengthens_the_sample() {
     let cfg = ShearConfig::preset(Fidelity::Test);

@@ -58,7 +58,7 @@ fn a_frictionless_plate_carries_no_shear() {
 /// to the normal damping, small in a quasi-static slide). A slick plate,
 /// μ_w = 0.1 against the soil's 0.5, lets the whole bottom layer slide:
 /// the ratio then approaches μ_w itself (measured 0.94-0.96 μ_w over seeds
-/// 1-2 with the 95 mm ring, `docs/wall-friction.md`). At μ_w = 0.4 the
+/// 1-2 with the 95 mm ring, `docs/reference/scenarios/wall-friction.md`). At μ_w = 0.4 the
 /// spheres partly roll on the plate, and the test reads well below μ_w
 /// (0.21-0.29 over seeds 1-4 with that ring): the test measures the bulk's
 /// mobilised wall friction, which for spheres is not the contact's.

@@ -1,4 +1,4 @@
-//! The tutorial's user effect (`docs/tutorial-user-effect.md`): soil
+//! The tutorial's user effect (`docs/guides/user-effect.md`): soil
 //! sticking to walls. Wet soil adheres to a steel opener or a PMMA floor
 //! while the soil itself may be dry and loose, an effect none of the
 //! built-in candidates has: they act between particles (JKR, liquid
