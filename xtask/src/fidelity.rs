@@ -62,6 +62,10 @@ pub struct RunArgs {
     /// Print the preset's config as JSON (a template for `--config`) and exit.
     #[arg(long)]
     pub print_config: bool,
+    /// Print the soil model as JSON (`--model`'s, else the paper's optimum:
+    /// a template for `--model`) and exit.
+    #[arg(long)]
+    pub print_model: bool,
     /// Also write every observable, profiles included, to this JSON file.
     #[arg(long)]
     pub out: Option<std::path::PathBuf>,
@@ -82,6 +86,10 @@ impl RunArgs {
     {
         use anyhow::Context;
         let f = self.fidelity.preset();
+        if self.print_model {
+            println!("{}", serde_json::to_string_pretty(&load_model(self.model.as_deref())?)?);
+            return Ok(None);
+        }
         if self.print_config {
             println!("{}", serde_json::to_string_pretty(&preset(f))?);
             return Ok(None);
