@@ -30,7 +30,7 @@ command -v lmp >/dev/null || { echo "LAMMPS not found as lmp (Debian: apt-get in
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cd "$root"
-cargo build --release -q -p xtask -p dem-engine
+cargo build --release -q -p xtask -p dem-bench
 results="$work/results"
 : > "$results"
 for r in $(seq 1 "$rounds"); do

@@ -2,7 +2,7 @@
 //!
 //! By default it builds `dem-bench-bed` (release) and runs the bed there, a
 //! process holding only the engine, so that its peak RSS is the engine's
-//! and not the calibration tool's (`dem_engine::bench_bed` says why);
+//! and not the calibration tool's (`dem_bench::bed` says why);
 //! `--in-process` runs it inside xtask instead, for comparison.
 
 use std::path::PathBuf;
@@ -10,7 +10,7 @@ use std::process::Command;
 
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
-use dem_engine::bench_bed::{run_args, BedArgs, BedModel};
+use dem_bench::bed::{run_args, BedArgs, BedModel};
 use dem_engine::PairKernel;
 
 /// Arguments of `bench-bed`.
@@ -33,7 +33,7 @@ pub struct BenchBed {
     steps: u64,
     /// Time one thread against `--threads` (default 2) on the same bed,
     /// segment by segment in turn: the scaling with the host's bursts of
-    /// load mostly taken out (`dem_engine::bench_paired`).
+    /// load mostly taken out (`dem_bench::paired`).
     #[arg(long)]
     paired: bool,
     /// The pair loop's kernel: `auto` evaluates the standard law's contacts
@@ -97,7 +97,7 @@ fn build_bench_binary() -> anyhow::Result<PathBuf> {
     let dir = me.parent().context("xtask's binary has no folder")?;
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut build = Command::new(&cargo);
-    build.args(["build", "--quiet", "--package", "dem-engine", "--bin", "dem-bench-bed"]);
+    build.args(["build", "--quiet", "--package", "dem-bench", "--bin", "dem-bench-bed"]);
     if dir.file_name().is_some_and(|d| d == "release") {
         build.arg("--release");
     }

@@ -1,9 +1,9 @@
 //! `cargo xtask bench-ceiling`: what two threads can reach on this machine
-//! for perfectly parallel work (`dem_engine::bench_ceiling`), as JSON, to
+//! for perfectly parallel work (`dem_bench::ceiling`), as JSON, to
 //! read beside `bench-bed`'s two-thread figure.
 
 use clap::Args;
-use dem_engine::bench_ceiling::{run_ceiling, CeilingArgs};
+use dem_bench::ceiling::{run_ceiling, CeilingArgs};
 
 /// Arguments of `bench-ceiling`.
 #[derive(Args)]

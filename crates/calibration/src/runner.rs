@@ -172,7 +172,7 @@ impl<'a> Runner<'a> {
 impl Runner<'_> {
     /// Computes `specs[i]` for every `i` in `which`, longest first (by
     /// [`RunSpec::cost_hint`]): `jobs` workers take the next run from one
-    /// queue ([`dem_engine::parallel::run_queue`]), so the batch does not
+    /// queue ([`work_queue::run_queue`]), so the batch does not
     /// end waiting for a long run that started last. A worker with nothing
     /// left helps the runs still going (their parallel loops run in the
     /// same pool). Results in the order of `which`.
@@ -185,7 +185,7 @@ impl Runner<'_> {
         let order = longest_first(which.iter().map(|&i| specs[i].cost_hint()));
         let workers = self.pool.current_num_threads();
         self.pool.install(|| {
-            dem_engine::parallel::run_queue(which.to_vec(), &order, workers, |i| {
+            work_queue::run_queue(which.to_vec(), &order, workers, |i| {
                 let spec = &specs[i];
                 execute(spec).and_then(|obs| {
                     self.cache.put(spec, &obs)?;

@@ -227,26 +227,23 @@ pub(crate) fn pair_forces<L: ContactLaw>(
     let tasks: Vec<(usize, &mut BlockRows)> = nl.blocks.iter_mut().enumerate().collect();
     let workers = rayon::current_num_threads();
     let x4 = kernel.four_lane(law);
-    let counted =
-        crate::parallel::run_graph(tasks, &priority, &block_order(nb, reach), workers, |(k, rows)| {
-            // Never contended: the order of `block_order` keeps tasks that
-            // share a window apart; the locks only prove it to the compiler.
-            let mut ws: Vec<_> = windows[k..(k + reach + 1).min(nb)]
-                .iter()
-                .map(|w| w.lock().expect("pair-loop window"))
-                .collect();
-            match x4 {
-                #[cfg(target_arch = "x86_64")]
-                #[allow(unsafe_code)]
-                // SAFETY: `four_lane` returns a law only where the CPU has
-                // AVX2, the one requirement of `run_block_avx2`.
-                Some(law) => {
-                    let inputs = crate::pair_x4::BlockInputs { law, s, base: k * b, shift };
-                    unsafe { crate::pair_x4::run_block_avx2(&inputs, rows, &mut ws) }
-                }
-                _ => run_block(k, rows, &mut ws),
+    let counted = work_queue::run_graph(tasks, &priority, &block_order(nb, reach), workers, |(k, rows)| {
+        // Never contended: the order of `block_order` keeps tasks that
+        // share a window apart; the locks only prove it to the compiler.
+        let mut ws: Vec<_> =
+            windows[k..(k + reach + 1).min(nb)].iter().map(|w| w.lock().expect("pair-loop window")).collect();
+        match x4 {
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            // SAFETY: `four_lane` returns a law only where the CPU has
+            // AVX2, the one requirement of `run_block_avx2`.
+            Some(law) => {
+                let inputs = crate::pair_x4::BlockInputs { law, s, base: k * b, shift };
+                unsafe { crate::pair_x4::run_block_avx2(&inputs, rows, &mut ws) }
             }
-        });
+            _ => run_block(k, rows, &mut ws),
+        }
+    });
     drop(windows);
     contacts.copy_from_slice(&counted);
     for fp in nl.far.iter_mut() {
@@ -278,7 +275,7 @@ pub(crate) struct Window<'a> {
 /// one of lower colour runs first. With R = 1 that is the even-then-odd
 /// order of a two-phase loop; without its barrier an odd block starts as
 /// soon as its two even neighbours are done, and the threads take ready
-/// blocks heaviest first ([`crate::parallel::run_graph`]). Blocks differ in
+/// blocks heaviest first ([`work_queue::run_graph`]). Blocks differ in
 /// work: on the 8 000 bed the bottom block took 1.8 times as long as the
 /// top full one while their neighbour entries were within 4 % of each
 /// other. Traced there (2 threads, share of the pair loop's

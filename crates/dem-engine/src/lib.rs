@@ -29,9 +29,6 @@
 //! from the law ([`dem_contact::ContactLaw::max_gap`]), so effects that
 //! attract across a gap are found too.
 
-pub mod bench_bed;
-pub mod bench_ceiling;
-pub mod bench_paired;
 mod checkpoint;
 mod config;
 mod counters;
@@ -47,7 +44,6 @@ mod neighbor;
 pub mod observe;
 #[cfg(target_arch = "x86_64")]
 mod pair_x4;
-pub mod parallel;
 mod particles;
 mod simulation;
 pub mod symmetry;

@@ -142,3 +142,29 @@ impl SettleDetector {
         }
     }
 }
+
+/// FNV-1a over position and velocity bits, particles in id order.
+pub fn state_hash<L: ContactLaw>(sim: &Simulation<L>) -> u64 {
+    // Each particle's bits are hashed with its id (FNV-1a) and the hashes
+    // summed, so the figure does not depend on index order and needs no
+    // sorted copy of the particles.
+    let p = sim.particles();
+    let mut total: u64 = 0;
+    for i in 0..p.len() {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |bytes: [u8; 8]| {
+            for b in bytes {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x0100_0000_01b3);
+            }
+        };
+        eat(p.id[i].to_le_bytes());
+        for v in [p.position[i], p.velocity[i]] {
+            for c in v.iter() {
+                eat(c.to_bits().to_le_bytes());
+            }
+        }
+        total = total.wrapping_add(h);
+    }
+    total
+}

@@ -1,8 +1,8 @@
 //! Bitwise determinism across thread counts, and exact checkpoint/restart.
 
-use dem_engine::bench_bed::state_hash;
 use dem_engine::dem_contact::{HertzMindlinJkr, Material, PairCoefficients, Vec3};
 use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
+use dem_engine::observe::state_hash;
 use dem_engine::walls::TriMesh;
 use dem_engine::*;
 

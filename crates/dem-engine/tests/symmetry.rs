@@ -1,11 +1,11 @@
 //! A plane of mirror symmetry: the half of a symmetric system with the
 //! plane moves as that half of the full system simulated explicitly.
 
-use dem_engine::bench_bed::state_hash;
 use dem_engine::dem_contact::{
     EpsdParams, HertzMindlinJkr, Material, PairCoefficients, RollingResistance, Vec3,
 };
 use dem_engine::insertion::{FillTarget, RandomFill, SizeDistribution};
+use dem_engine::observe::state_hash;
 use dem_engine::*;
 
 const PLANE: SymmetryPlane = SymmetryPlane { axis: 1, position: 0.0 };

@@ -1,7 +1,7 @@
 //! The options of `dem-bench-bed`: parsed as written, written as parsed,
 //! and bad ones refused with the option named.
 
-use dem_engine::bench_bed::{BedArgs, BedModel};
+use dem_bench::bed::{BedArgs, BedModel};
 use dem_engine::PairKernel;
 
 fn parse(s: &str) -> Result<BedArgs, String> {
@@ -46,7 +46,7 @@ fn bad_options_name_the_option() {
 
 #[test]
 fn the_report_carries_the_process_memory_where_linux_gives_it() {
-    let r = dem_engine::bench_bed::run_bed_with(&BedArgs {
+    let r = dem_bench::bed::run_bed_with(&BedArgs {
         n: 2,
         settle: 2,
         steps: 2,
@@ -66,7 +66,7 @@ fn the_report_carries_the_process_memory_where_linux_gives_it() {
 /// whole run's (a rate over all segments is a weighted mean of theirs).
 #[test]
 fn the_timed_steps_run_in_segments_that_change_no_bit() {
-    use dem_engine::bench_bed::{build_bed, run_bed, state_hash, SEGMENTS};
+    use dem_bench::bed::{build_bed, run_bed, state_hash, SEGMENTS};
     let (settle, steps) = (30, 45);
     let r = run_bed(3, BedModel::Jkr, settle, steps).unwrap();
     // 45 steps in segments of ⌈45 / 20⌉ = 3.
@@ -83,8 +83,8 @@ fn the_timed_steps_run_in_segments_that_change_no_bit() {
 /// each other.
 #[test]
 fn the_paired_run_times_both_thread_counts_on_one_bed() {
-    use dem_engine::bench_bed::{build_bed, state_hash};
-    use dem_engine::bench_paired::run_paired;
+    use dem_bench::bed::{build_bed, state_hash};
+    use dem_bench::paired::run_paired;
     let (settle, steps) = (20, 12);
     let r = run_paired(3, BedModel::Hertz, settle, steps, [1, 2]).unwrap();
     assert_eq!((r.threads, r.steps, r.segments), ([1, 2], 12, 12));

@@ -18,8 +18,8 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::bench_bed::{build_bed, proc_status_bytes, segment_lengths, state_hash, thread_pool, BedModel};
-use crate::error::EngineError;
+use crate::bed::{build_bed, proc_status_bytes, segment_lengths, state_hash, thread_pool, BedModel};
+use dem_engine::EngineError;
 
 /// What `bench-bed --paired` prints.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -32,7 +32,7 @@ pub struct PairedReport {
     pub threads: [usize; 2],
     /// Timed steps on each thread count.
     pub steps: u64,
-    /// Segments on each thread count ([`crate::bench_bed::SEGMENTS`], fewer for fewer steps).
+    /// Segments on each thread count ([`crate::bed::SEGMENTS`], fewer for fewer steps).
     pub segments: u64,
     /// Wall-clock seconds on each thread count, all its segments.
     pub seconds: [f64; 2],

@@ -3,7 +3,7 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dem_engine::bench_bed::{build_bed, BedModel};
+use dem_bench::bed::{build_bed, BedModel};
 
 fn bench(c: &mut Criterion) {
     for model in [BedModel::Hertz, BedModel::Jkr] {

@@ -1,12 +1,12 @@
 //! `dem-bench-bed`: the bed benchmark of `bench/bed/README.md` in a process
 //! of its own (the engine and the bed only), printing one JSON object.
 //! `cargo xtask bench-bed` builds and runs it; see
-//! [`dem_engine::bench_bed`] for why the benchmark has its own binary.
+//! [`dem_bench::bed`] for why the benchmark has its own binary.
 //!
 //! Options: `--n N --model hertz|jkr --threads T --settle S --steps K
 //! --paired`.
 
-use dem_engine::bench_bed::{run_args, BedArgs};
+use dem_bench::bed::{run_args, BedArgs};
 
 fn main() {
     let args = match BedArgs::parse(std::env::args().skip(1)) {

@@ -1,7 +1,7 @@
 //! The machine's own ceiling for two-thread scaling, beside the bed
 //! benchmark (`cargo xtask bench-ceiling`).
 //!
-//! The bed's two-thread figure (`bench_bed`) mixes the engine's parallel
+//! The bed's two-thread figure (`bed`) mixes the engine's parallel
 //! efficiency with what the machine gives two threads at all: two virtual
 //! CPUs may share a physical core, a memory bus, a power budget. This
 //! measures the second alone: each region of work is split into two equal,

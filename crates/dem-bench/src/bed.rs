@@ -17,19 +17,12 @@
 
 use std::time::Instant;
 
-use dem_contact::{HertzMindlinJkr, Material, PairCoefficients, RollingResistance, Vec3};
+use dem_engine::dem_contact::{HertzMindlinJkr, Material, PairCoefficients, RollingResistance, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::config::SimConfig;
-use crate::counters::PhaseMicros;
-use crate::domain::Domain;
-use crate::error::EngineError;
-use crate::forces::PairKernel;
-use crate::insertion::Lattice;
-use crate::materials::MaterialTable;
-use crate::observe::coordination_number;
-use crate::simulation::Simulation;
-use crate::walls::Wall;
+use dem_engine::insertion::Lattice;
+use dem_engine::observe::coordination_number;
+use dem_engine::{Domain, EngineError, MaterialTable, PairKernel, PhaseMicros, SimConfig, Simulation, Wall};
 
 /// Lattice spacing of the bed (m).
 pub const SPACING: f64 = 0.0052;
@@ -233,7 +226,7 @@ pub struct BedArgs {
     /// Timed steps. Default: 5 000.
     pub steps: u64,
     /// Time one thread against `threads` (default two) on the same bed,
-    /// segment by segment in turn ([`crate::bench_paired`]). Default: false.
+    /// segment by segment in turn ([`crate::paired`]). Default: false.
     pub paired: bool,
     /// The pair loop's kernel (`--kernel auto|scalar`). Default: `Auto`.
     pub kernel: PairKernel,
@@ -351,11 +344,11 @@ pub(crate) fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, E
 
 /// Runs what `args` ask and gives its report as JSON: the bed
 /// ([`run_bed_with`]) or, with `paired`, one thread against `threads`
-/// (default 2) side by side ([`crate::bench_paired::run_paired`]).
+/// (default 2) side by side ([`crate::paired::run_paired`]).
 pub fn run_args(args: &BedArgs) -> Result<String, EngineError> {
     let json = if args.paired {
         let two = args.threads.unwrap_or(2);
-        let r = crate::bench_paired::run_paired(args.n, args.model, args.settle, args.steps, [1, two])?;
+        let r = crate::paired::run_paired(args.n, args.model, args.settle, args.steps, [1, two])?;
         serde_json::to_string(&r)
     } else {
         serde_json::to_string(&run_bed_with(args)?)
@@ -363,28 +356,4 @@ pub fn run_args(args: &BedArgs) -> Result<String, EngineError> {
     json.map_err(|e| EngineError::config("report", e.to_string()))
 }
 
-/// FNV-1a over position and velocity bits, particles in id order.
-pub fn state_hash<L: dem_contact::ContactLaw>(sim: &Simulation<L>) -> u64 {
-    // Each particle's bits are hashed with its id (FNV-1a) and the hashes
-    // summed, so the figure does not depend on index order and needs no
-    // sorted copy of the particles.
-    let p = sim.particles();
-    let mut total: u64 = 0;
-    for i in 0..p.len() {
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        let mut eat = |bytes: [u8; 8]| {
-            for b in bytes {
-                h ^= b as u64;
-                h = h.wrapping_mul(0x0100_0000_01b3);
-            }
-        };
-        eat(p.id[i].to_le_bytes());
-        for v in [p.position[i], p.velocity[i]] {
-            for c in v.iter() {
-                eat(c.to_bits().to_le_bytes());
-            }
-        }
-        total = total.wrapping_add(h);
-    }
-    total
-}
+pub use dem_engine::observe::state_hash;

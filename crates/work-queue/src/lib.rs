@@ -1,4 +1,5 @@
-//! Work queues on the current rayon pool.
+//! Work queues on the current rayon pool, shared by the engine (the pair
+//! loop's blocks) and the calibration (batches of simulations).
 //!
 //! * [`run_queue`]: independent tasks taken by the pool's threads one at a
 //!   time in a given order (longest first, say), so that a batch of unequal
