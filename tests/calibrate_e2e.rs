@@ -94,6 +94,20 @@ fn calibrate_and_verify_furrow_end_to_end_at_test_fidelity() {
             p.display()
         );
     }
+    // Every other plot: a title and both axes named with their units.
+    let expect: [(&str, &[&str]); 4] = [
+        ("pareto.svg", &["Screening effects", "(degrees, high − low)"]),
+        ("ascent.svg", &["path coordinate t (coded)", "angle of repose (deg)"]),
+        ("predicted_vs_simulated.svg", &["simulated (deg)", "predicted (deg)"]),
+        ("residuals.svg", &["Residuals (simulated − predicted) by run", "residual (deg)"]),
+    ];
+    for (name, texts) in expect {
+        let p = files.plots.iter().find(|p| p.ends_with(name)).unwrap_or_else(|| panic!("{name} written"));
+        let svg = std::fs::read_to_string(p).unwrap();
+        for t in texts {
+            assert!(svg.contains(&t.replace('&', "&amp;")), "{name}: {t}");
+        }
+    }
     // A rerun reads every run from the cache: same report, bitwise.
     let again = Runner::new(Cache::open(cache.path()).unwrap(), 2, &Silent, None).unwrap();
     let r2 = calibrate(&cfg, Fidelity::Test, &again).unwrap();

@@ -44,6 +44,15 @@ fn the_readme_demo_prints_and_writes_what_the_readme_says() {
     assert!(printed.contains("→ add capillary_bridge"), "{printed}");
     assert!(printed.contains("is consistent with the uncertainties"), "{printed}");
     assert!(printed.contains("No other form comes within"), "{printed}");
+    // Its plots read at a glance: a title, both axes named with units.
+    let misfit = std::fs::read_to_string(dir.join("target/demo/misfit.svg")).unwrap();
+    for t in ["Misfit over discover", "round (the model", "χ²/dof (dimensionless)"] {
+        assert!(misfit.contains(t), "misfit.svg: {t}");
+    }
+    let resid = std::fs::read_to_string(dir.join("target/demo/residuals_final.svg")).unwrap();
+    for t in ["(standard deviations)", "observation"] {
+        assert!(resid.contains(t), "residuals_final.svg: {t}");
+    }
     let md = std::fs::read_to_string(dir.join("target/demo/discover.md")).unwrap();
     assert!(md.contains("Final model: capillary_bridge."), "{md}");
     std::fs::remove_dir_all(&dir).ok();

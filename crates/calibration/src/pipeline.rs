@@ -66,11 +66,9 @@ pub struct Report {
     /// surface), and of the verification unless `verification_scenario`
     /// says otherwise.
     pub scenario: Scenario,
-    /// The verification's scenario where it differs from `scenario`: at
-    /// `quick`, the collapse with its wider slice for cohesive soil
-    /// ([`scenarios::CollapseConfig::cohesive_slice`]), which the design
-    /// runs leave out to keep a campaign's time. Absent in reports written
-    /// before it existed.
+    /// The verification's scenario where it differs from `scenario`
+    /// ([`calibrate_verified_on`]); the presets verify on the design runs'
+    /// own scenario, and then it is absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub verification_scenario: Option<Scenario>,
     /// Stage 1.
@@ -104,9 +102,14 @@ fn findings(
 ) -> Vec<String> {
     let mut out = Vec::new();
     let t = cfg.target_angle_deg;
+    // Confirmed: the mean within two standard deviations of the target (at
+    // least 5 % of it), and the runs reproducible, their scatter within 5 %
+    // of the target. A tolerance that grows with the scatter would
+    // otherwise confirm any optimum whose runs scatter widely enough.
     let tolerance = (2.0 * v.std_dev_deg).max(0.05 * t);
-    let confirmed = (v.mean_deg - t).abs() <= tolerance;
-    if !confirmed {
+    let within = (v.mean_deg - t).abs() <= tolerance;
+    let reproducible = v.std_dev_deg <= 0.05 * t;
+    if !within {
         let claim = if optimum.from_run {
             format!(
                 "no setting of the response surface reaches {t}° and the design run nearest it gave {:.2}°",
@@ -121,6 +124,7 @@ fn findings(
             v.mean_deg, v.std_dev_deg, v.deviation_from_target_percent
         ));
     }
+    let confirmed = within && reproducible;
     let measured: Vec<f64> =
         runs.iter().filter(|r| !r.stands && r.angle_deg.is_finite()).map(|r| r.angle_deg).collect();
     let standing = runs.iter().filter(|r| r.stands).count();
@@ -138,23 +142,31 @@ fn findings(
             ));
         }
     }
-    // A tolerance of two standard deviations grows with the scatter: say
-    // so when the scatter alone is wider than 5 % of the target, with how
-    // often a single run lands near it.
-    if v.std_dev_deg > 0.05 * t {
+    if !reproducible {
         let tol = cfg.jump.within_deg;
         let hits = v.runs.iter().filter(|r| !r.stands && (r.angle_deg - t).abs() <= tol).count();
         let (lo, hi) = crate::jump::wilson(hits, v.runs.len());
-        out.push(format!(
-            "The verification runs scatter by {:.2}° (standard deviation over {} seeds), more than 5 % of the \
-             {t}° target, so the tolerance of two standard deviations ({:.2}°) is wide: {hits} of {} runs land \
-             within ±{tol}° of {t}° (95 % interval {lo:.2}-{hi:.2}). A single simulated test does not reproduce \
-             the measurement reliably; more seeds or a higher fidelity narrow it.",
+        let text = format!(
+            "{}verification runs scatter by {:.2}° (standard deviation over {} seeds), more than 5 % of the \
+             {t}° target: {hits} of {} runs land within ±{tol}° of {t}° (95 % interval {lo:.2}-{hi:.2}), so a \
+             single simulated test does not reproduce the measurement{}. More seeds or a higher fidelity narrow \
+             the scatter.",
+            if within { "NOT CONFIRMED: the " } else { "The " },
             v.std_dev_deg,
             v.runs.len(),
-            2.0 * v.std_dev_deg,
-            v.runs.len()
-        ));
+            v.runs.len(),
+            if within {
+                format!(", although their mean {:.2}° lies within two of their standard deviations of it", v.mean_deg)
+            } else {
+                String::new()
+            }
+        );
+        // The verdict comes first; otherwise after what the campaign shows.
+        if within {
+            out.insert(0, text);
+        } else {
+            out.push(text);
+        }
     }
     if confirmed && out.is_empty() {
         return out;
@@ -170,25 +182,12 @@ pub fn fidelity_name(f: Fidelity) -> String {
     format!("{f:?}").to_lowercase()
 }
 
-/// Runs the calibration on the lateral-wall collapse at a fidelity preset.
-///
-/// The design runs use the preset without its wider slice for cohesive
-/// soil (`cohesive_slice`), the verification the preset itself: at
-/// `quick` a cohesive soil's design runs are the 25 mm slice (half the
-/// cost of the 50 mm one; with it the paper's campaign would take about
-/// twice its 15 min budget, an estimate from the per-run cost), and its
-/// verdict rests on the set-up that
-/// agrees with `paper` (`docs/explanations/collapse-fidelity.md`).
+/// Runs the calibration on the lateral-wall collapse at a fidelity preset,
+/// design runs and verification on the same set-up (at `quick` the 50 mm
+/// slice that agrees with `paper`: `docs/explanations/collapse-fidelity.md`).
 pub fn calibrate(cfg: &CalibrationConfig, fidelity: Fidelity, runner: &Runner) -> Result<Report, CalibError> {
-    let verification = CollapseConfig::preset(fidelity);
-    let design = CollapseConfig { cohesive_slice: None, ..verification.clone() };
-    calibrate_verified_on(
-        cfg,
-        Scenario::Collapse(design),
-        Scenario::Collapse(verification),
-        &fidelity_name(fidelity),
-        runner,
-    )
+    let scenario = Scenario::Collapse(CollapseConfig::preset(fidelity));
+    calibrate_verified_on(cfg, scenario.clone(), scenario, &fidelity_name(fidelity), runner)
 }
 
 /// Runs the calibration on any scenario that measures `angle_of_repose`
@@ -365,7 +364,8 @@ mod tests {
         let refs: Vec<&RunRecord> = runs.iter().collect();
         let v = VerificationReport { mean_deg: 52.0, std_dev_deg: 2.0, ..v };
         assert!(findings(&cfg, &refs, &opt, &v).is_empty());
-        // Confirmed only through a wide scatter: said, with the hits.
+        // Within two standard deviations only through a wide scatter: not
+        // confirmed, with the hits.
         let v = VerificationReport {
             runs: vec![run(40.0, false), run(52.0, false), run(66.0, false)],
             mean_deg: 52.67,
@@ -374,6 +374,7 @@ mod tests {
         };
         let f = findings(&cfg, &refs, &opt, &v);
         assert_eq!(f.len(), 1, "{f:?}");
-        assert!(f[0].contains("scatter by 13.00°") && f[0].contains("1 of 3 runs land within ±2°"), "{f:?}");
+        assert!(f[0].starts_with("NOT CONFIRMED: the verification runs scatter by 13.00°"), "{f:?}");
+        assert!(f[0].contains("1 of 3 runs land within ±2°"), "{f:?}");
     }
 }

@@ -85,30 +85,19 @@ pub fn markdown_text(r: &Report) -> String {
     for f in &r.findings {
         let _ = writeln!(s, "> **{f}**\n");
     }
-    if let (Some(Scenario::Collapse(v)), Scenario::Collapse(d)) = (&r.verification_scenario, &r.scenario) {
-        let run = v.for_model(&r.optimum.model);
-        let d = d.for_model(&r.optimum.model);
+    if let (Some(Scenario::Collapse(run)), Scenario::Collapse(d)) = (&r.verification_scenario, &r.scenario) {
         if (run.box_width, run.particles, run.flow_time) != (d.box_width, d.particles, d.flow_time) {
             let _ = writeln!(
-            s,
-            "The verification ran the collapse {:.0} mm wide with {} particles and a flow of up to {:.1} s \
-             (the design runs: {:.0} mm, {}, {:.1} s){}.\n",
-            run.box_width * 1e3,
-            run.particles,
-            run.flow_time.1,
-            d.box_width * 1e3,
-            d.particles,
-            d.flow_time.1,
-            if run.box_width > d.box_width {
-                format!(
-                    ": the optimum's JKR pull-off is {:.1} grain weights, where the narrower slice \
-                     does not reproduce the paper's box (docs/explanations/collapse-fidelity.md)",
-                    r.optimum.model.bond_number(d.particle_radius)
-                )
-            } else {
-                String::new()
-            }
-        );
+                s,
+                "The verification ran the collapse {:.0} mm wide with {} particles and a flow of up to {:.1} s \
+                 (the design runs: {:.0} mm, {}, {:.1} s).\n",
+                run.box_width * 1e3,
+                run.particles,
+                run.flow_time.1,
+                d.box_width * 1e3,
+                d.particles,
+                d.flow_time.1,
+            );
         }
     }
     let _ = writeln!(s, "## Calibrated parameters\n\n| parameter | value |\n|---|---|");

@@ -288,7 +288,7 @@ pub fn repose_map(
             .zip(&obs[block])
             .map(|(sp, o)| map_run(sp.seed, sp.key(), o))
             .collect();
-        points.push(summarise(cfg, g, mu_r, bond, &model, collapse.for_model(&model).box_width, runs));
+        points.push(summarise(cfg, g, mu_r, bond, &model, collapse.box_width, runs));
     }
     let bands = find_bands(cfg, &points);
     let findings = findings(cfg, &points, &bands);

@@ -167,7 +167,8 @@ fn an_unconfirmed_optimum_is_flagged() {
     let v = &r.verification;
     let tol = (2.0 * v.std_dev_deg).max(0.05 * 53.0);
     let flagged = r.findings.iter().any(|f| f.starts_with("NOT CONFIRMED"));
-    assert_eq!(flagged, (v.mean_deg - 53.0).abs() > tol, "{:?}", r.findings);
+    let reproducible = v.std_dev_deg <= 0.05 * 53.0;
+    assert_eq!(flagged, (v.mean_deg - 53.0).abs() > tol || !reproducible, "{:?}", r.findings);
 }
 
 /// A verification on another scenario runs there, and only there: the

@@ -69,7 +69,7 @@ pub struct Conditions {
     /// (the model's soil-wall contact) instead of the fidelity preset's
     /// slice (applied; needs `box_width_mm`). The particle count is the
     /// preset's scaled by the width, so the fill height stays the same.
-    /// Default false: the preset (at `quick` a 25 mm walled slice standing
+    /// Default false: the preset (at `quick` a 50 mm walled slice standing
     /// for the box, at `test` a periodic slice).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub side_walls: bool,

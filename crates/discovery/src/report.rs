@@ -205,7 +205,8 @@ pub fn plot_residuals(c: &Comparison, path: &Path, title: &str) -> Result<(), Di
     let labels: Vec<String> = rows.iter().map(|r| r.label.clone()).collect();
     chart
         .configure_mesh()
-        .x_desc("z = (simulated − measured)/σ")
+        .x_desc("z = (simulated − measured)/σ (standard deviations)")
+        .y_desc("observation")
         .y_labels(rows.len().max(1))
         .y_label_formatter(&|y| {
             let k = y.floor() as usize;
@@ -337,7 +338,8 @@ pub fn plot_misfit(r: &DiscoverReport, path: &Path) -> Result<(), DiscoveryError
         .configure_mesh()
         .x_labels(h.len().max(1))
         .x_label_formatter(&|x| names.get(x.round() as usize).cloned().unwrap_or_default())
-        .y_desc("χ²/dof")
+        .x_desc("round (the model's effects)")
+        .y_desc("χ²/dof (dimensionless)")
         .draw()
         .map_err(|e| io(path, e))?;
     let pts: Vec<(f64, f64)> = h.iter().enumerate().map(|(k, v)| (k as f64, v.max(1e-3))).collect();

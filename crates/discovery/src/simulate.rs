@@ -131,11 +131,6 @@ impl Engine<'_> {
         match e.scenario {
             ScenarioKind::Collapse => {
                 let mut c = CollapseConfig::preset(self.fidelity);
-                // No wider slice for cohesive soil here: it switches on at a
-                // threshold of the surface energy, a step in the simulated
-                // observables that the fit's finite differences and the
-                // score tests' sensitivities must not straddle.
-                c.cohesive_slice = None;
                 c.angle_definition = e.conditions.angle_definition();
                 if let Some(width) = e.conditions.box_width_mm.map(|w| w * 1e-3) {
                     let slice = c.represented_width.is_some();

@@ -107,16 +107,17 @@ fn side_walls_make_the_engine_simulate_the_walled_box() {
     // Without `side_walls` the engine runs the `test` preset's periodic
     // slice whatever box width is recorded; with it, a box of that width with
     // real side walls and the preset's particle count scaled by the width.
-    let set = |walls: bool| -> MeasurementSet {
+    let set_w = |width_mm: f64, walls: bool| -> MeasurementSet {
         let v = serde_json::json!({
             "description": "t",
             "experiments": [{ "name": "heap", "scenario": "collapse",
-                "conditions": { "box_width_mm": 50, "side_walls": walls },
+                "conditions": { "box_width_mm": width_mm, "side_walls": walls },
                 "observables": [{ "name": "angle_of_repose", "unit": "deg", "value": 40, "uncertainty": 1 }] }]
         });
         let dir = tempfile::tempdir().unwrap();
         MeasurementSet::load(&write(dir.path(), "meas.json", v)).unwrap()
     };
+    let set = |walls: bool| set_w(50.0, walls);
     let reg = Registry::new();
     let dir = tempfile::tempdir().unwrap();
     let cache = calibration::Cache::open(&dir.path().join("cache")).unwrap();
@@ -146,18 +147,17 @@ fn side_walls_make_the_engine_simulate_the_walled_box() {
         calibration::Scenario::Collapse(c) => c,
         other => panic!("expected a collapse, got {other:?}"),
     };
-    let slice = collapse(&set(false));
-    assert_eq!(slice.represented_width, Some(0.05));
+    let slice = collapse(&set_w(100.0, false));
+    assert_eq!(slice.represented_width, Some(0.1));
     assert_eq!((slice.box_width, slice.particles), (preset.box_width, preset.particles));
     assert!(slice.validate().is_ok());
-    // The preset's wider slice for cohesive soil is off here (a step in
-    // the observables at a threshold of the surface energy), in both.
-    assert!(preset.cohesive_slice.is_some());
-    assert_eq!(slice.cohesive_slice, None);
-    let walled = collapse(&set(true));
-    assert_eq!((walled.box_width, walled.represented_width), (0.05, None));
+    // A box no wider than the slice is the box itself.
+    let narrow = collapse(&set_w(40.0, false));
+    assert_eq!((narrow.box_width, narrow.represented_width), (0.04, None));
+    assert_eq!(narrow.particles, (preset.particles as f64 * 0.04 / preset.box_width).round() as usize);
+    let walled = collapse(&set_w(100.0, true));
+    assert_eq!((walled.box_width, walled.represented_width), (0.1, None));
     assert_eq!(walled.particles, 2 * preset.particles);
-    assert_eq!(walled.cohesive_slice, None);
     assert!(walled.validate().is_ok());
 }
 

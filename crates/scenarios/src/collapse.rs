@@ -46,14 +46,13 @@ pub enum Release {
 pub enum Fidelity {
     /// The paper's box and 8 000 particles.
     Paper,
-    /// A slice 25 mm (five diameters) wide between real side walls that
+    /// A slice 50 mm (ten diameters) wide between real side walls that
     /// stands for the paper's 100 mm box (`represented_width`: the side
-    /// walls' friction and rolling friction times 0.25), 2 000 particles,
-    /// same box length and height, flow for at most 1.0 s; for soil whose
-    /// JKR pull-off exceeds 4.5 grain weights a 50 mm slice (4 000
-    /// particles, flow for at most 3.0 s, settled and at rest from 1e-9 J
-    /// a particle; `cohesive_slice`): the default for calibration
-    /// (agreement with `paper`: `docs/explanations/collapse-fidelity.md`).
+    /// walls' friction and rolling friction times 0.5), 4 000 particles,
+    /// same box length and height, flow for at most 3.0 s, settled and at
+    /// rest from 1e-9 J a particle: one geometry for every soil, the
+    /// default for calibration (agreement with `paper` from cohesionless
+    /// soil to 7.9 grain weights: `docs/explanations/collapse-fidelity.md`).
     Quick,
     /// A small periodic slice for CI.
     Test,
@@ -100,24 +99,12 @@ pub struct CollapseConfig {
     /// shear per unit width of the heap, the sum over both walls of μ_w
     /// times the wall's normal stress over the width, is the wider box's.
     /// Not with `periodic_width` or `mirror_far_side`; at least
-    /// `box_width`. The `quick` preset: a 25 mm slice for the paper's
+    /// `box_width`. The `quick` preset: a 50 mm slice for the paper's
     /// 100 mm box. Default: `None` (the side walls are the walls
     /// themselves; not written, so the cache keys of configs without it are
     /// unchanged).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub represented_width: Option<f64>,
-    /// A wider slice for strongly cohesive soil: when the soil's JKR
-    /// pull-off force is more than `above_bond` grain weights
-    /// ([`SoilModel::bond_number`]) the slice is `box_width` wide instead
-    /// (particles scaled with the width) and flows for up to `flow_time`.
-    /// Needs `represented_width`; a wider slice than the box it stands for
-    /// is the box itself. The `quick` preset: 50 mm and up to 3.0 s above
-    /// 4.5 grain weights (`docs/explanations/collapse-fidelity.md`: a 25 mm slice reads
-    /// 6° low at 5.5 grain weights and agrees at 3.9; 50 mm agrees at 5.5).
-    /// Default: `None` (not written, so the cache keys of configs without
-    /// it are unchanged).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cohesive_slice: Option<CohesiveSlice>,
     /// Particle radius (m).
     pub particle_radius: f64,
     /// Number of particles.
@@ -127,8 +114,12 @@ pub struct CollapseConfig {
     /// How the lateral wall goes.
     pub release: Release,
     /// Settle detector before and after the release (presets: the
-    /// default, 1e-10 J a particle; the `quick` wider slice its own,
-    /// [`CohesiveSlice::settle`]).
+    /// default, 1e-10 J a particle; `quick` 1e-9 J, a mean speed of about
+    /// 4 mm/s: on a cohesive heap the packing is down in 0.11 s and then
+    /// creeps for 0.4 s more before reaching 1e-10 J, and after the release
+    /// the heap has its shape at about 0.85 s and then jitters for another
+    /// second, its angle wandering within 1.6° without a trend; the angle
+    /// agrees with `paper` at half the cost).
     pub settle: SettleDetector,
     /// Longest settling before the release (s).
     pub settle_max_time: f64,
@@ -173,39 +164,6 @@ pub struct CollapseConfig {
     pub rayleigh_fraction: f64,
 }
 
-/// See [`CollapseConfig::cohesive_slice`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct CohesiveSlice {
-    /// Pull-off force in grain weights above which the wider slice runs.
-    pub above_bond: f64,
-    /// Width of the wider slice (m).
-    pub box_width: f64,
-    /// Shortest and longest flow time of the wider slice (s).
-    pub flow_time: (f64, f64),
-    /// Run the wider slice as its half, `box_width / 2` wide with half the
-    /// particles, the far side a plane of symmetry
-    /// ([`CollapseConfig::symmetry_plane`]; measured 3-4° low, so not the
-    /// `quick` preset's). Default: false (and then not written, so the
-    /// cache keys of configs without it are unchanged).
-    #[serde(default, skip_serializing_if = "is_false")]
-    pub half: bool,
-    /// The wider slice's settle detector, before and after the release,
-    /// instead of [`CollapseConfig::settle`]. The `quick` preset: 1e-9 J a
-    /// particle (a mean speed of about 4 mm/s). Traced on the cohesive
-    /// optimum: its packing is down in 0.11 s (1.7e-9 J at 0.15 s) and
-    /// then creeps for 0.4 s more before its mean kinetic energy reaches
-    /// the default 1e-10 J; after the release its heap has its shape at
-    /// about 0.85 s (27.22°) and then jitters for another second at
-    /// 2-8e-10 J, its measured angle wandering over 27.2-28.8° without a
-    /// trend before the default threshold ends it (27.26°). Measured to agree with `paper`
-    /// (`docs/explanations/collapse-fidelity.md`). Default: `None` (the config's own;
-    /// not written, so the cache keys of configs without it are
-    /// unchanged).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub settle: Option<SettleDetector>,
-}
-
 fn default_rayleigh_fraction() -> f64 {
     0.2
 }
@@ -229,7 +187,6 @@ impl CollapseConfig {
             mirror_far_side: false,
             symmetry_plane: false,
             represented_width: None,
-            cohesive_slice: None,
             particle_radius: 2.5e-3,
             particles: 8000,
             runout_length: 0.15,
@@ -250,20 +207,10 @@ impl CollapseConfig {
         match f {
             Fidelity::Paper => paper,
             Fidelity::Quick => Self {
-                box_width: 0.025,
+                box_width: 0.05,
                 represented_width: Some(0.10),
-                cohesive_slice: Some(CohesiveSlice {
-                    above_bond: 4.5,
-                    box_width: 0.05,
-                    flow_time: (0.2, 3.0),
-                    half: false,
-                    settle: Some(SettleDetector {
-                        kinetic_energy_per_particle: 1e-9,
-                        ..SettleDetector::default()
-                    }),
-                }),
-                particles: 2000,
-                flow_time: (0.2, 1.0),
+                particles: 4000,
+                settle: SettleDetector { kinetic_energy_per_particle: 1e-9, ..SettleDetector::default() },
                 ..paper
             },
             Fidelity::Test => Self {
@@ -338,26 +285,6 @@ impl CollapseConfig {
                 );
             }
         }
-        if let Some(cs) = &self.cohesive_slice {
-            if self.represented_width.is_none() {
-                return bad("cohesive_slice", "needs represented_width (a walled slice to widen)".into());
-            }
-            if !(cs.above_bond.is_finite() && cs.above_bond >= 0.0) {
-                return bad("cohesive_slice.above_bond", format!("{} must be >= 0", cs.above_bond));
-            }
-            if !(cs.box_width.is_finite() && cs.box_width >= self.box_width) {
-                return bad(
-                    "cohesive_slice.box_width",
-                    format!("{} must be at least box_width ({})", cs.box_width, self.box_width),
-                );
-            }
-            if !(cs.flow_time.0 >= 0.0 && cs.flow_time.0 <= cs.flow_time.1) {
-                return bad("cohesive_slice.flow_time", "must satisfy 0 <= shortest <= longest".into());
-            }
-            if let Some(d) = &cs.settle {
-                settle_detector("cohesive_slice.settle", d)?;
-            }
-        }
         if !(self.rest_angle_tolerance.is_finite() && self.rest_angle_tolerance > 0.0) {
             return bad("rest_angle_tolerance", format!("{} must be > 0", self.rest_angle_tolerance));
         }
@@ -379,28 +306,6 @@ impl CollapseConfig {
             return bad(&format!("angle_rules.{field}"), reason);
         }
         Ok(())
-    }
-
-    /// The set-up that runs for `model`: this one, or with the soil
-    /// cohesive enough, its [`Self::cohesive_slice`] (then no longer
-    /// listed). Deterministic in the model; the cache key of a run is
-    /// the configuration as given, which names the rule.
-    pub fn for_model(&self, model: &SoilModel) -> CollapseConfig {
-        let mut c = self.clone();
-        let Some(cs) = c.cohesive_slice.take() else { return c };
-        let Some(rw) = c.represented_width else { return c };
-        if model.bond_number(c.particle_radius) <= cs.above_bond {
-            return c;
-        }
-        let width = cs.box_width.min(rw);
-        let part = if cs.half { 0.5 } else { 1.0 };
-        c.particles = (c.particles as f64 * part * width / c.box_width).round() as usize;
-        c.box_width = part * width;
-        c.symmetry_plane |= cs.half;
-        c.represented_width = (width < rw).then_some(rw);
-        c.flow_time = cs.flow_time;
-        c.settle = cs.settle.unwrap_or(c.settle);
-        c
     }
 
     /// The width of the slice the run stands for (m): `box_width`, twice
@@ -513,8 +418,6 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     cfg: &CollapseConfig,
     seed: u64,
 ) -> Result<Observables, ScenarioError> {
-    cfg.validate()?;
-    let cfg = &cfg.for_model(model);
     cfg.validate()?;
     let (l, w, h, r) = (cfg.box_length, cfg.box_width, cfg.box_height, cfg.particle_radius);
     // The factory fills a taller region at a packing a random sequential

@@ -34,7 +34,7 @@ mod soil;
 mod surface;
 mod wall_friction;
 
-pub use collapse::{run_collapse, run_collapse_with, CohesiveSlice, CollapseConfig, Fidelity, Release};
+pub use collapse::{run_collapse, run_collapse_with, CollapseConfig, Fidelity, Release};
 pub use compression::{run_compression, run_compression_with, CompressionConfig};
 pub use furrow::{opener_mesh, run_furrow, run_furrow_with, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};

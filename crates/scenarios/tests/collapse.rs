@@ -257,78 +257,30 @@ fn the_bond_number_is_the_pull_off_in_grain_weights() {
     assert_eq!(m.bond_number(r), 0.0);
 }
 
-/// `quick` widens its slice for soil more cohesive than 4.5 grain weights,
-/// with the particles in proportion and the longer flow; a box no wider
-/// than the wider slice is simulated as itself.
+/// `quick` is one geometry for every soil (no switch at a cohesion
+/// threshold, a step designs and finite differences would straddle): the
+/// 50 mm walled slice standing for the paper's 100 mm box, 4 000
+/// particles, flow up to 3.0 s, settled and at rest from 1e-9 J a particle.
 #[test]
-fn a_cohesive_soil_gets_the_wider_slice() {
+fn quick_is_one_geometry_for_every_soil() {
     let quick = CollapseConfig::preset(Fidelity::Quick);
-    let mut m = SoilModel::default();
-    m.soil_soil.surface_energy = 0.35; // 3.9 grain weights
-    let weak = quick.for_model(&m);
-    assert_eq!(weak, CollapseConfig { cohesive_slice: None, ..quick.clone() });
-    m.soil_soil.surface_energy = 0.5; // 5.5 grain weights
-    let strong = quick.for_model(&m);
-    assert_eq!((strong.box_width, strong.particles, strong.flow_time), (0.05, 4000, (0.2, 3.0)));
-    assert_eq!((strong.represented_width, strong.cohesive_slice), (Some(0.10), None));
-    // Its own settle detector (1e-9 J a particle); the narrow slice keeps
-    // the config's (1e-10 J).
-    assert_eq!(strong.settle.kinetic_energy_per_particle, 1e-9);
-    assert_eq!(weak.settle.kinetic_energy_per_particle, 1e-10);
-    assert!(strong.validate().is_ok());
-    let narrow_box = CollapseConfig { represented_width: Some(0.04), ..quick.clone() };
-    let real = narrow_box.for_model(&m);
-    assert_eq!((real.box_width, real.particles, real.represented_width), (0.04, 3200, None));
-    // The wider slice run as its half: half as wide, half the particles,
-    // the far side a plane of symmetry, the side wall scaled by 50/100.
-    let halved = CollapseConfig {
-        cohesive_slice: Some(CohesiveSlice { half: true, ..quick.cohesive_slice.unwrap() }),
-        ..quick.clone()
-    };
-    let h = halved.for_model(&m);
-    assert_eq!((h.box_width, h.particles, h.symmetry_plane), (0.025, 2000, true));
-    assert_eq!((h.slice_width(), h.represented_width, h.flow_time), (0.05, Some(0.10), (0.2, 3.0)));
-    assert!(h.validate().is_ok());
-    // No rule, or a config that is not a slice: unchanged.
-    let paper = CollapseConfig::preset(Fidelity::Paper);
-    assert_eq!(paper.for_model(&m), paper);
+    assert_eq!((quick.box_width, quick.particles, quick.flow_time), (0.05, 4000, (0.2, 3.0)));
+    assert_eq!((quick.represented_width, quick.periodic_width), (Some(0.10), false));
+    assert_eq!(quick.settle.kinetic_energy_per_particle, 1e-9);
+    assert!(quick.validate().is_ok());
+    // The config carries no rule that depends on the soil: a file that
+    // still names the former wider slice is refused by its field.
+    let mut v = serde_json::to_value(&quick).unwrap();
+    v["cohesive_slice"] = serde_json::json!({"above_bond": 4.5, "box_width": 0.05, "flow_time": [0.2, 3.0]});
+    let e = serde_json::from_value::<CollapseConfig>(v).unwrap_err().to_string();
+    assert!(e.contains("cohesive_slice"), "{e}");
 }
 
 #[test]
-fn bad_cohesive_slices_are_refused_by_name() {
+fn bad_collapse_configs_are_refused_by_name() {
     let m = SoilModel::default();
     let quick = CollapseConfig::preset(Fidelity::Quick);
-    let cs = quick.cohesive_slice.unwrap();
     let cases = [
-        (CollapseConfig { represented_width: None, ..quick.clone() }, "cohesive_slice:"),
-        (
-            CollapseConfig {
-                cohesive_slice: Some(CohesiveSlice { above_bond: f64::NAN, ..cs }),
-                ..quick.clone()
-            },
-            "cohesive_slice.above_bond",
-        ),
-        (
-            CollapseConfig { cohesive_slice: Some(CohesiveSlice { box_width: 0.01, ..cs }), ..quick.clone() },
-            "cohesive_slice.box_width",
-        ),
-        (
-            CollapseConfig {
-                cohesive_slice: Some(CohesiveSlice { flow_time: (2.0, 1.0), ..cs }),
-                ..quick.clone()
-            },
-            "cohesive_slice.flow_time",
-        ),
-        (
-            CollapseConfig {
-                cohesive_slice: Some(CohesiveSlice {
-                    settle: Some(SettleDetector { kinetic_energy_per_particle: -1.0, ..Default::default() }),
-                    ..cs
-                }),
-                ..quick.clone()
-            },
-            "cohesive_slice.settle.kinetic_energy_per_particle",
-        ),
         (
             CollapseConfig {
                 settle: SettleDetector { kinetic_energy_per_particle: f64::INFINITY, ..Default::default() },
