@@ -19,6 +19,7 @@ use dem_engine::{Domain, SimConfig, Simulation, SymmetryPlane, Wall, WallMotion}
 use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, fill_growing, radius_and_extents, settle_detector, soil_sizes};
+use crate::fidelity::Fidelity;
 use crate::observables::{Observables, Profile, Provenance};
 use crate::repose_angle::{read_angles, AngleDefinition, AngleRules};
 use crate::soil::{SoilModel, MIRROR, SCALED_SIDE, WALL};
@@ -38,24 +39,6 @@ pub enum Release {
         /// Lifting speed (m/s).
         speed: f64,
     },
-}
-
-/// Fidelity presets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum Fidelity {
-    /// The paper's box and 8 000 particles.
-    Paper,
-    /// A slice 50 mm (ten diameters) wide between real side walls that
-    /// stands for the paper's 100 mm box (`represented_width`: the side
-    /// walls' friction and rolling friction times 0.5), 4 000 particles,
-    /// same box length and height, flow for at most 3.0 s, settled and at
-    /// rest from 1e-9 J a particle: one geometry for every soil, the
-    /// default for calibration (agreement with `paper` from cohesionless
-    /// soil to 7.9 grain weights: `docs/explanations/collapse-fidelity.md`).
-    Quick,
-    /// A small periodic slice for CI.
-    Test,
 }
 
 /// The collapse set-up (SI units).

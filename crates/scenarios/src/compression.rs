@@ -28,12 +28,12 @@ use dem_engine::observe::{mean_overlap_ratio, SettleDetector};
 use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, integral_time, positive};
-use crate::collapse::Fidelity;
+use crate::fidelity::Fidelity;
 use crate::observables::{Observables, Profile, Provenance};
+use crate::sample_cell::CohesionFrom;
 use crate::sample_cell::{
     check_cell, check_material, in_cell, prepare, switch_on, Cell, Rings, Sample, Servo,
 };
-use crate::shear::CohesionFrom;
 use crate::soil::SoilModel;
 use crate::ScenarioError;
 

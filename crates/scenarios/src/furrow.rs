@@ -40,7 +40,7 @@ use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
-use crate::collapse::Fidelity;
+use crate::fidelity::Fidelity;
 use crate::furrow_section::measure_section;
 use crate::observables::{Observables, Profile, Provenance};
 use crate::soil::{SoilModel, WALL};

@@ -23,6 +23,7 @@
 mod checks;
 mod collapse;
 mod compression;
+mod fidelity;
 mod furrow;
 mod furrow_section;
 mod mohr_coulomb;
@@ -34,8 +35,9 @@ mod soil;
 mod surface;
 mod wall_friction;
 
-pub use collapse::{run_collapse, run_collapse_with, CollapseConfig, Fidelity, Release};
+pub use collapse::{run_collapse, run_collapse_with, CollapseConfig, Release};
 pub use compression::{run_compression, run_compression_with, CompressionConfig};
+pub use fidelity::Fidelity;
 pub use furrow::{opener_mesh, run_furrow, run_furrow_with, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
@@ -43,7 +45,8 @@ pub use observables::{Observables, Profile, Provenance, Scalar};
 pub use repose_angle::{
     face, line_fit, read_angles, top_to_toe, AngleDefinition, AngleReading, AngleReadings, AngleRules,
 };
-pub use shear::{overlap_area, run_shear, run_shear_with, CohesionFrom, ShearConfig};
+pub use sample_cell::CohesionFrom;
+pub use shear::{overlap_area, run_shear, run_shear_with, ShearConfig};
 pub use soil::{SoilModel, MIRROR, SCALED_SIDE, SOIL, WALL};
 pub use surface::{ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile};
 pub use wall_friction::{run_wall_friction, run_wall_friction_with, WallFrictionConfig};

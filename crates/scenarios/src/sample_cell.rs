@@ -23,8 +23,9 @@ use dem_engine::observe::SettleDetector;
 use dem_engine::walls::{TriMesh, WallShape};
 use dem_engine::{Domain, Region, SimConfig, Simulation, Wall};
 
+use serde::{Deserialize, Serialize};
+
 use crate::checks::{bad, soil_sizes};
-use crate::shear::CohesionFrom;
 use crate::soil::{SoilModel, SOIL, WALL};
 use crate::ScenarioError;
 
@@ -394,5 +395,29 @@ mod tests {
         assert!((p - v_d / 0.05).abs() < 0.005, "proportional lag {p}, closed form {}", v_d / 0.05);
         let pi = ramp_error(Some(0.005), v_d);
         assert!(pi.abs() < 0.002, "PI error {pi}");
+    }
+}
+
+/// When a shear sample's cohesion is switched on. Cohesive grains poured
+/// into the box arch into a loose packing that the test's stresses do not
+/// close, so the sample is weaker than a compacted moist soil; DEM practice
+/// prepares the sample without cohesion and switches it on before the test
+/// (`Simulation::set_pair`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum CohesionFrom {
+    /// From the fill on: the grains are cohesive while they pour.
+    #[default]
+    Fill,
+    /// Once the poured sample has settled, before the lid comes down.
+    Settled,
+    /// Once the sample is consolidated under the normal stress; the servo
+    /// then consolidates it again with cohesion before the shear starts.
+    Consolidated,
+}
+
+impl CohesionFrom {
+    pub(crate) fn is_fill(&self) -> bool {
+        *self == Self::Fill
     }
 }

@@ -39,11 +39,11 @@ use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, integral_time, normal_stresses, positive};
-use crate::collapse::Fidelity;
+use crate::fidelity::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
 use crate::sample_cell::{
-    check_cell, check_material, in_cell, prepare, switch_on, Cell, Rings, Sample, Servo,
+    check_cell, check_material, in_cell, prepare, switch_on, Cell, CohesionFrom, Rings, Sample, Servo,
 };
 use crate::soil::SoilModel;
 use crate::ScenarioError;
@@ -115,30 +115,6 @@ pub struct ShearConfig {
     /// seed scatter (`docs/reference/scenarios/shear.md`; `data/shear/steel_box_pi_test.json`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub box_material: Option<Material>,
-}
-
-/// When a shear sample's cohesion is switched on. Cohesive grains poured
-/// into the box arch into a loose packing that the test's stresses do not
-/// close, so the sample is weaker than a compacted moist soil; DEM practice
-/// prepares the sample without cohesion and switches it on before the test
-/// (`Simulation::set_pair`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum CohesionFrom {
-    /// From the fill on: the grains are cohesive while they pour.
-    #[default]
-    Fill,
-    /// Once the poured sample has settled, before the lid comes down.
-    Settled,
-    /// Once the sample is consolidated under the normal stress; the servo
-    /// then consolidates it again with cohesion before the shear starts.
-    Consolidated,
-}
-
-impl CohesionFrom {
-    fn is_fill(&self) -> bool {
-        *self == Self::Fill
-    }
 }
 
 impl ShearConfig {

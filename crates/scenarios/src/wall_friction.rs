@@ -38,13 +38,13 @@ use dem_engine::WallMotion;
 use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, integral_time, normal_stresses, positive};
-use crate::collapse::Fidelity;
+use crate::fidelity::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
 use crate::observables::{Observables, Profile, Provenance};
+use crate::sample_cell::CohesionFrom;
 use crate::sample_cell::{
     check_cell, check_material, in_cell, prepare, switch_on, Cell, Rings, Sample, Servo,
 };
-use crate::shear::CohesionFrom;
 use crate::soil::SoilModel;
 use crate::ScenarioError;
 
