@@ -262,15 +262,17 @@ pub(crate) fn search_rivals(
     }
     let conclusion = conclusion(&me, &rivals, &established, &open, margin);
     // A form reached both by a refit and by a screened swap is listed once,
-    // as refitted.
+    // as refitted; one screened twice (a swap of either effect) once, at
+    // its lower predicted ΔAIC.
+    screened.sort_by(|a, b| a.predicted_delta_aic.total_cmp(&b.predicted_delta_aic));
     screened.retain(|s| {
         let key: std::collections::BTreeSet<String> = s.effects.iter().cloned().collect();
-        !seen.contains(&key)
-    });
-    screened.sort_by(|a, b| a.predicted_delta_aic.total_cmp(&b.predicted_delta_aic));
-    screened.dedup_by(|a, b| {
-        a.effects.iter().collect::<std::collections::BTreeSet<_>>()
-            == b.effects.iter().collect::<std::collections::BTreeSet<_>>()
+        if seen.contains(&key) {
+            false
+        } else {
+            seen.push(key);
+            true
+        }
     });
     let rule = format!(
         "AIC = χ² + 2k with the uncertainties known; forms within ΔAIC ≤ {margin} of the best are not \
