@@ -98,9 +98,15 @@ pub struct DiscoverArgs {
     /// error on the effect it replaces, is not refitted.
     #[arg(long, default_value_t = 4.0, conflicts_with = "refit_every_rival")]
     rival_screen: f64,
-    /// Refit every swap of the rival search (no first-order screen).
+    /// Refit every swap of the rival search (no first-order screen) and fit
+    /// each in full (no coarse fit first).
     #[arg(long)]
     refit_every_rival: bool,
+    /// Iterations of a swap's coarse fit (Levenberg-Marquardt, no
+    /// refinement): only a swap whose coarse ΔAIC lies within the margin
+    /// plus the screen's tolerance is then fitted in full.
+    #[arg(long, default_value_t = 6, conflicts_with = "refit_every_rival")]
+    rival_coarse_iterations: usize,
     /// Relative uncertainty with which you would measure a proposed
     /// experiment (one standard deviation).
     #[arg(long, default_value_t = 0.03)]
@@ -266,6 +272,7 @@ pub fn discover(args: DiscoverArgs) -> anyhow::Result<()> {
             rivals: !args.no_rivals,
             rival_margin: args.rival_margin,
             rival_screen: (!args.refit_every_rival).then_some(args.rival_screen),
+            rival_coarse_iterations: (!args.refit_every_rival).then_some(args.rival_coarse_iterations),
             propose: ProposeOptions {
                 uncertainty: Noise {
                     relative: args.proposal_relative,

@@ -39,7 +39,7 @@ use crate::measurement::MeasurementSet;
 use crate::model_spec::ModelSpec;
 use crate::propose::{propose, Proposal, ProposeOptions};
 use crate::removal::{least_needed, removal_tests, RemovalTest};
-use crate::rivals::{search_rivals, RivalReport};
+use crate::rivals::{search_rivals, RivalReport, SearchRule};
 use crate::simulate::Simulator;
 
 /// Options of [`discover`].
@@ -65,6 +65,14 @@ pub struct DiscoverOptions {
     /// first-order error on the effect it replaces, if larger) is not
     /// refitted. `None`: every swap is refitted. Default: 4.
     pub rival_screen: Option<f64>,
+    /// The coarse fit of a swap that passed the screen: at most this many
+    /// Levenberg-Marquardt iterations and no response-surface refinement
+    /// (`rivals.rs`). Only a swap whose coarse ΔAIC lies within the margin
+    /// plus the screen's tolerance is then fitted in full, from the coarse
+    /// fit's point; the others are reported as rejected on the coarse fit.
+    /// `None`: every swap that passes the screen is fitted in full.
+    /// Default: 6.
+    pub rival_coarse_iterations: Option<usize>,
     /// The experiments proposed where rivals remain.
     pub propose: ProposeOptions,
 }
@@ -79,6 +87,7 @@ impl Default for DiscoverOptions {
             rivals: true,
             rival_margin: 2.0,
             rival_screen: Some(4.0),
+            rival_coarse_iterations: Some(6),
             propose: ProposeOptions::default(),
         }
     }
@@ -353,8 +362,11 @@ pub fn discover(
             &tested,
             &candidates,
             registry,
-            opts.rival_margin,
-            opts.rival_screen.unwrap_or(f64::INFINITY),
+            &SearchRule {
+                margin: opts.rival_margin,
+                screen: opts.rival_screen.unwrap_or(f64::INFINITY),
+                coarse: opts.rival_coarse_iterations,
+            },
         )?;
         // A rival counts as better only beyond rounding: two forms that both
         // fit exactly tie, and the first found stays.

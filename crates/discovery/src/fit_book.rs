@@ -75,6 +75,33 @@ impl<'a> FitBook<'a> {
         Ok(f)
     }
 
+    /// A coarse fit of `model`'s form from its own values: at most
+    /// `iterations` Levenberg-Marquardt iterations and no response-surface
+    /// refinement, and whether it is complete. It is complete when the
+    /// iterations stopped before the cap and a full fit would not refine
+    /// (a simulator that is not chaotic, or no refinement asked): it is
+    /// then the full fit, and recorded as the form's. An incomplete one is
+    /// not recorded (a poorer minimum must not stand for the form); its
+    /// points are counted either way.
+    pub fn coarse_fit(
+        &mut self,
+        model: &ModelSpec,
+        iterations: usize,
+    ) -> Result<(FitReport, bool), DiscoveryError> {
+        if model.free.is_empty() || self.fits.contains_key(&model.effect_set()) {
+            return Ok((self.fit(model)?, true));
+        }
+        let cap = iterations.min(self.opts.max_iterations);
+        let opts = FitOptions { max_iterations: cap, refine_rounds: 0, ..self.opts.clone() };
+        let f = fit(self.sim, self.set, model, self.registry, &opts)?;
+        self.points += f.points_evaluated;
+        let complete = f.iterations < cap && (!self.sim.chaotic() || self.opts.refine_rounds == 0);
+        if complete {
+            self.fits.insert(model.effect_set(), f.clone());
+        }
+        Ok((f, complete))
+    }
+
     /// Fits `model` from its own values even when the book knows its form,
     /// and returns the better of the two fits. For a sub-form started
     /// from a larger form's fitted point: a curved χ² can hold an earlier

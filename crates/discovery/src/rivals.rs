@@ -32,6 +32,16 @@
 //! χ²): the linearisation is trusted only as far as it was right there.
 //! The screen costs one point per candidate and effect, the price of one
 //! diagnosis, where refitting every swap costs a fit each.
+//!
+//! A swap that passes the screen is fitted coarsely first
+//! (`DiscoverOptions::rival_coarse_iterations`: a few Levenberg-Marquardt
+//! iterations from the reduced fit's point, no response-surface
+//! refinement). Only when its coarse ΔAIC lies within the margin plus the
+//! same tolerance is it fitted in full, from the coarse fit's point; the
+//! others are rejected on the coarse fit and marked so. A coarse fit can
+//! only stop short of the form's minimum, so it errs towards rejecting a
+//! swap that would come closer; the tolerance is what covers that, as it
+//! covers the screen's linearisation.
 
 use serde::{Deserialize, Serialize};
 
@@ -58,6 +68,12 @@ pub struct Rival {
     pub delta_aic: f64,
     /// Its fitted parameters.
     pub parameters: Vec<FittedParameter>,
+    /// Whether only the coarse fit was made (Levenberg-Marquardt capped,
+    /// no refinement: `DiscoverOptions::rival_coarse_iterations`) because
+    /// it already lay beyond the margin by more than the tolerance; its χ²
+    /// then estimates the form's best from above.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub coarse: bool,
 }
 
 impl Rival {
@@ -71,6 +87,7 @@ impl Rival {
             aic: f.comparison.chi2 + 2.0 * k as f64,
             delta_aic: 0.0,
             parameters: f.free.clone(),
+            coarse: false,
         }
     }
 }
@@ -120,9 +137,19 @@ pub struct RivalReport {
     pub points_evaluated: usize,
 }
 
+/// How the rival search weighs and spends: the evidence margin (AIC
+/// units), the screen's slack (infinite: every swap refitted) and the
+/// coarse fit's iterations (`None`: every swap fitted in full).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SearchRule {
+    pub margin: f64,
+    pub screen: f64,
+    pub coarse: Option<usize>,
+}
+
 /// The alternatives to `best`: each effect of `under_test` removed, and
 /// swapped for each of `candidates` the form lacks, each swap screened
-/// first with tolerance `screen` (infinite: every swap refitted). Returns
+/// first and fitted by `rule`. Returns
 /// the report, and a fit of lower AIC than `best` when the search found
 /// one.
 pub(crate) fn search_rivals(
@@ -131,9 +158,9 @@ pub(crate) fn search_rivals(
     under_test: &[String],
     candidates: &[String],
     registry: &Registry,
-    margin: f64,
-    screen: f64,
+    rule: &SearchRule,
 ) -> Result<(RivalReport, Option<FitReport>), DiscoveryError> {
+    let SearchRule { margin, screen, coarse } = *rule;
     let points_before = book.points();
     let best_aic = Rival::of(best, String::new()).aic;
     let mut found: Vec<(Rival, FitReport)> = Vec::new();
@@ -194,8 +221,7 @@ pub(crate) fn search_rivals(
                     continue;
                 }
             }
-            let f = book.fit(&swapped)?;
-            found.push((Rival::of(&f, change), f));
+            found.push(fit_swap(book, &swapped, change, coarse, best_aic, margin + tolerance)?);
         }
         // An effect that replaces several (EEPA: JKR and plastic unloading)
         // is weighed against all of them together, the two-for-one swap a
@@ -217,10 +243,7 @@ pub(crate) fn search_rivals(
                 );
                 match book.too_small(&m) {
                     Some(why) => skipped.push(why),
-                    None => {
-                        let f = book.fit(&m)?;
-                        found.push((Rival::of(&f, change), f));
-                    }
+                    None => found.push(fit_swap(book, &m, change, coarse, best_aic, margin + tolerance)?),
                 }
             }
         }
@@ -280,7 +303,14 @@ pub(crate) fn search_rivals(
         if screen.is_finite() {
             format!(
                 "; a swap whose first-order ΔAIC exceeds {margin} by more than max({screen}, the first-order \
-                 error on the effect it replaces) is not refitted"
+                 error on the effect it replaces) is not refitted{}",
+                match coarse {
+                    Some(n) => format!(
+                        ", and one whose coarse fit ({n} Levenberg-Marquardt iterations, no refinement) \
+                         lies as far out is not fitted in full"
+                    ),
+                    None => String::new(),
+                }
             )
         } else {
             String::new()
@@ -302,6 +332,36 @@ pub(crate) fn search_rivals(
         },
         better,
     ))
+}
+
+/// The fit of a swapped form: with `coarse` iterations, the coarse fit
+/// first, and the full fit (from the coarse fit's point) only when the
+/// coarse fit is incomplete and its ΔAIC lies within `within`; an
+/// incomplete coarse fit beyond it is returned marked so. A coarse fit
+/// stands for its form in the book only when complete: a later use of the
+/// form (adopted as better, a removal test) otherwise fits it in full.
+fn fit_swap(
+    book: &mut FitBook<'_>,
+    swapped: &crate::model_spec::ModelSpec,
+    change: String,
+    coarse: Option<usize>,
+    best_aic: f64,
+    within: f64,
+) -> Result<(Rival, FitReport), DiscoveryError> {
+    let Some(iterations) = coarse else {
+        let f = book.fit(swapped)?;
+        return Ok((Rival::of(&f, change), f));
+    };
+    let (c, complete) = book.coarse_fit(swapped, iterations)?;
+    let rival = Rival::of(&c, change.clone());
+    if complete {
+        return Ok((rival, c));
+    }
+    if rival.aic - best_aic > within {
+        return Ok((Rival { coarse: true, ..rival }, c));
+    }
+    let f = book.fit(&c.model)?;
+    Ok((Rival::of(&f, change), f))
 }
 
 fn conclusion(

@@ -168,12 +168,15 @@ fn rivals_are_listed_and_the_proposed_experiment_resolves_them() {
     assert!(r2.proposals.is_empty());
 }
 
-/// The first-order screen of the rival search refits fewer forms and
-/// loses no rival: on the two-effect data of the five-experiment plan and
-/// on the tie of the heap scalars, the screened search reports the same
-/// rivals (within the margin) as the search that refits every swap, at a
-/// lower cost in simulation points, and every form it screens out is
-/// beyond the margin when refitted.
+/// The first-order screen and the coarse fit of the rival search cost
+/// less and lose no rival: on the two-effect data of the five-experiment
+/// plan and on the tie of the heap scalars, the default search (screen
+/// and coarse fits), the screen alone and the search that fits every swap
+/// in full report the same rivals (within the margin); the screen costs
+/// fewer simulation points than the full search, and the coarse fits
+/// fewer than the screen alone where they reject a swap (two-effect data:
+/// 113, 145 and 378 points); every form screened out or rejected on its
+/// coarse fit is beyond the margin when fitted in full.
 #[test]
 fn the_rival_screen_loses_no_rival_and_costs_less() {
     let reg = Registry::new();
@@ -187,25 +190,57 @@ fn the_rival_screen_loses_no_rival_and_costs_less() {
     let tie = base.with_effect(&reg.effect("capillary_bridge").unwrap(), 0.03).unwrap();
     let cases = [(two, "plan_five_test.json", 503), (tie, "plan_heap_scalars_test.json", 1)];
     let mut screened_total = 0;
+    let mut coarse_total = 0;
     for (truth, file, seed) in cases {
         let data = synth(&sim, &truth, &plan(file), seed, &Noise::default(), &reg).unwrap();
         let screened = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
-        let full_opts = DiscoverOptions { rival_screen: None, ..Default::default() };
+        let no_coarse = DiscoverOptions { rival_coarse_iterations: None, ..Default::default() };
+        let screen_only = discover(&sim, &data, &base, &reg, &no_coarse).unwrap();
+        let full_opts =
+            DiscoverOptions { rival_screen: None, rival_coarse_iterations: None, ..Default::default() };
         let full = discover(&sim, &data, &base, &reg, &full_opts).unwrap();
         let (a, b) = (screened.rivals.as_ref().unwrap(), full.rivals.as_ref().unwrap());
+        let c = screen_only.rivals.as_ref().unwrap();
         let forms = |r: &RivalReport| -> Vec<Vec<String>> {
             let mut v: Vec<Vec<String>> = r.rivals.iter().map(|x| sorted(x.effects.clone())).collect();
             v.sort();
             v
         };
         assert_eq!(forms(a), forms(b), "{file}: {} / {}", a.conclusion, b.conclusion);
+        assert_eq!(forms(c), forms(b), "{file}: {} / {}", c.conclusion, b.conclusion);
         assert!(b.screened.is_empty());
+        assert!(b.rejected.iter().chain(&c.rejected).all(|r| !r.coarse));
         assert!(
-            a.points_evaluated < b.points_evaluated,
+            c.points_evaluated < b.points_evaluated,
             "{file}: {} vs {}",
-            a.points_evaluated,
+            c.points_evaluated,
             b.points_evaluated
         );
+        // The coarse fits pay where they reject: a swap they pass costs its
+        // coarse fit more (the tie's EEPA swap, within the tolerance).
+        let coarse_rejections = a.rejected.iter().filter(|r| r.coarse).count();
+        if coarse_rejections > 0 {
+            assert!(
+                a.points_evaluated < c.points_evaluated,
+                "{file}: {} (coarse) vs {} (screen)",
+                a.points_evaluated,
+                c.points_evaluated
+            );
+        }
+        for r in a.rejected.iter().filter(|r| r.coarse) {
+            let full_fit = b
+                .rejected
+                .iter()
+                .find(|x| sorted(x.effects.clone()) == sorted(r.effects.clone()))
+                .unwrap_or_else(|| panic!("{file}: {:?} fitted by the full search", r.effects));
+            assert!(
+                full_fit.delta_aic > b.margin,
+                "{file}: {:?} coarse at ΔAIC {}",
+                r.effects,
+                full_fit.delta_aic
+            );
+            coarse_total += 1;
+        }
         for s in &a.screened {
             let refitted = b
                 .rejected
@@ -222,6 +257,7 @@ fn the_rival_screen_loses_no_rival_and_costs_less() {
         screened_total += a.screened.len();
     }
     assert!(screened_total > 0, "the screen ruled nothing out");
+    assert!(coarse_total > 0, "the coarse fits rejected nothing");
 }
 
 /// The false-alarm rate of the whole path (score tests, confirming refits,
