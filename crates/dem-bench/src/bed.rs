@@ -232,6 +232,11 @@ pub struct BedArgs {
     pub kernel: PairKernel,
 }
 
+/// The largest lattice side `--n` takes: 200³ = 8 × 10⁶ particles, about
+/// 2 GB of state; beyond it a mistyped particle count (`--n 2000`) would
+/// ask for terabytes.
+pub const MAX_SIDE: usize = 200;
+
 impl Default for BedArgs {
     fn default() -> Self {
         Self {
@@ -292,6 +297,13 @@ impl BedArgs {
         }
         if out.n == 0 || out.steps == 0 || out.threads == Some(0) {
             return Err("--n, --steps and --threads must be at least 1".into());
+        }
+        if out.n > MAX_SIDE {
+            return Err(format!(
+                "--n: {} is the lattice's side (n³ particles: {:.1e}); at most {MAX_SIDE}",
+                out.n,
+                (out.n as f64).powi(3)
+            ));
         }
         if out.paired && out.threads == Some(1) {
             return Err(

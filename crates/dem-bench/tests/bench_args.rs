@@ -42,6 +42,10 @@ fn bad_options_name_the_option() {
     assert!(parse("--seed 3").unwrap_err().contains("unknown option '--seed'"));
     assert!(parse("--paired=yes").unwrap_err().contains("--paired takes no value"));
     assert!(parse("--paired --threads 1").unwrap_err().contains("at least 2"));
+    // A particle count typed as the side: 2000³ would be 8e9 particles.
+    let e = parse("--n 2000").unwrap_err();
+    assert!(e.contains("--n: 2000 is the lattice's side") && e.contains("8.0e9"), "{e}");
+    assert!(parse("--n 200").is_ok());
 }
 
 #[test]
