@@ -10,7 +10,8 @@ use std::process::Command;
 
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
-use dem_bench::bed::{run_args, BedArgs, BedModel};
+use dem_bench::args::{run_args, BedArgs};
+use dem_bench::bed::BedModel;
 use dem_engine::PairKernel;
 
 /// Arguments of `bench-bed`.

@@ -9,7 +9,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::CalibError;
 use crate::json_file::read_json;
-use crate::jump::JumpConfig;
 use crate::parameter::Parameter;
 
 /// One factor of the screening design.
@@ -341,5 +340,25 @@ impl CalibrationConfig {
             return bad("verify.seeds".into(), "at least one verification run is needed".into());
         }
         Ok(())
+    }
+}
+
+/// Settings of the jump probe.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct JumpConfig {
+    /// Path coordinates probed inside the jump (0 switches the probe off).
+    /// Default: 3.
+    pub points: usize,
+    /// Replicate seeds a point. Default: 3.
+    pub seeds: usize,
+    /// A run hits the target when its angle is within this many degrees.
+    /// Default: 2.
+    pub within_deg: f64,
+}
+
+impl Default for JumpConfig {
+    fn default() -> Self {
+        Self { points: 3, seeds: 3, within_deg: 2.0 }
     }
 }

@@ -25,26 +25,6 @@ use crate::run_spec::Scenario;
 use crate::runner::Runner;
 use crate::screening::ScreeningReport;
 
-/// Settings of the jump probe.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields, default)]
-pub struct JumpConfig {
-    /// Path coordinates probed inside the jump (0 switches the probe off).
-    /// Default: 3.
-    pub points: usize,
-    /// Replicate seeds a point. Default: 3.
-    pub seeds: usize,
-    /// A run hits the target when its angle is within this many degrees.
-    /// Default: 2.
-    pub within_deg: f64,
-}
-
-impl Default for JumpConfig {
-    fn default() -> Self {
-        Self { points: 3, seeds: 3, within_deg: 2.0 }
-    }
-}
-
 /// One probed point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct JumpPoint {

@@ -41,7 +41,9 @@ pub mod surface;
 mod verify_furrow;
 
 pub use cache::{Cache, Lookup};
-pub use config::{AscentConfig, CalibrationConfig, FactorSpec, ScreeningConfig, SurfaceConfig, VerifyConfig};
+pub use config::{
+    AscentConfig, CalibrationConfig, FactorSpec, JumpConfig, ScreeningConfig, SurfaceConfig, VerifyConfig,
+};
 pub use error::CalibError;
 pub use parameter::Parameter;
 pub use pipeline::{

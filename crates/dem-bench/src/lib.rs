@@ -5,6 +5,7 @@
 //! reaches on this machine (`ceiling`). Criterion benches of the step are
 //! in `benches/step.rs`. Figures: `docs/benchmarks.md`.
 
+pub mod args;
 pub mod bed;
 pub mod ceiling;
 pub mod paired;

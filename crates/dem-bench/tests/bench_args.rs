@@ -1,7 +1,8 @@
 //! The options of `dem-bench-bed`: parsed as written, written as parsed,
 //! and bad ones refused with the option named.
 
-use dem_bench::bed::{BedArgs, BedModel};
+use dem_bench::args::BedArgs;
+use dem_bench::bed::BedModel;
 use dem_engine::PairKernel;
 
 fn parse(s: &str) -> Result<BedArgs, String> {
@@ -50,7 +51,7 @@ fn bad_options_name_the_option() {
 
 #[test]
 fn the_report_carries_the_process_memory_where_linux_gives_it() {
-    let r = dem_bench::bed::run_bed_with(&BedArgs {
+    let r = dem_bench::args::run_bed_with(&BedArgs {
         n: 2,
         settle: 2,
         steps: 2,

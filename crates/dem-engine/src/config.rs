@@ -3,37 +3,10 @@
 use dem_contact::Vec3;
 use serde::{Deserialize, Serialize};
 
+use crate::contact::mirror::SymmetryPlane;
 use crate::domain::Domain;
 use crate::error::EngineError;
-use crate::symmetry::SymmetryPlane;
-
-/// An axis-aligned region (m).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Region {
-    /// Lower corner.
-    pub min: [f64; 3],
-    /// Upper corner.
-    pub max: [f64; 3],
-}
-
-impl Region {
-    /// Whether `x` lies inside.
-    #[inline]
-    pub fn contains(&self, x: &Vec3) -> bool {
-        (0..3).all(|k| x[k] >= self.min[k] && x[k] <= self.max[k])
-    }
-
-    /// Checks that the corners are ordered; `field` names it in errors.
-    pub fn validate(&self, field: &str) -> Result<(), EngineError> {
-        for k in 0..3 {
-            if !(self.min[k].is_finite() && self.max[k].is_finite() && self.min[k] < self.max[k]) {
-                return Err(EngineError::config(format!("{field}.max[{k}]"), "must be finite and above min"));
-            }
-        }
-        Ok(())
-    }
-}
+use crate::region::Region;
 
 /// Everything that tunes a simulation but is not a particle, wall or law.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,7 +55,7 @@ pub struct SimConfig {
     pub removal_regions: Vec<Region>,
     /// A plane of mirror symmetry: the particles are the half of a
     /// symmetric system below it, and touch the images of the particles
-    /// near it ([`crate::symmetry`]). Default: none.
+    /// near it ([`crate::MirrorPairs`]). Default: none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub symmetry: Option<SymmetryPlane>,
 }

@@ -3,9 +3,9 @@
 use dem_contact::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::config::Region;
 use crate::error::EngineError;
 use crate::particles::ParticleSpec;
+use crate::region::Region;
 use seeded_rng::Rng;
 
 /// Radii of inserted particles.

@@ -12,8 +12,8 @@
 
 use dem_contact::Vec3;
 
-use crate::config::Region;
 use crate::domain::Domain;
+use crate::region::Region;
 
 /// What the first pass of a step found.
 #[derive(Debug, Default, Clone, Copy, PartialEq)]
@@ -85,7 +85,7 @@ pub(crate) fn start_chunk(s: &StartStep<'_>, base: usize, c: ChunkState<'_>) -> 
             out.leaving += 1;
         }
         if have_reference {
-            let r = crate::neighbor::to_f64(&s.reference[i]);
+            let r = crate::broad_phase::neighbor::to_f64(&s.reference[i]);
             out.max_disp2 = out.max_disp2.max(s.domain.delta(&x[k], &r).norm_squared());
         }
     }

@@ -14,7 +14,7 @@
 //! size depends only on the data, and each block's pairs are evaluated by
 //! one task that writes only into its own and the next `reach` blocks; a
 //! task runs after the tasks of lower colour (block index mod reach + 1)
-//! that share particles with it (see `forces.rs`). Newton's third law is
+//! that share particles with it (see `contact/pass.rs`). Newton's third law is
 //! exact, because j receives the negation of the number i receives.
 //! On CPUs with AVX2 a block's contacts of the standard law are evaluated
 //! four at a time ([`PairKernel`]) and added in the same order: the same
@@ -29,40 +29,37 @@
 //! from the law ([`dem_contact::ContactLaw::max_gap`]), so effects that
 //! attract across a gap are found too.
 
-mod checkpoint;
+mod broad_phase;
 mod config;
+mod contact;
 mod counters;
 mod domain;
 mod error;
-mod forces;
-mod grid;
 mod history_serde;
 pub mod insertion;
 mod integrate;
+mod io;
 mod materials;
-mod neighbor;
 pub mod observe;
-#[cfg(target_arch = "x86_64")]
-mod pair_x4;
 mod particles;
+mod region;
 mod simulation;
-pub mod symmetry;
-pub mod vtk;
-mod wall_contacts;
 pub mod walls;
 
-pub use config::{Region, SimConfig};
+pub use broad_phase::grid::Grid;
+pub use broad_phase::neighbor::NeighborList;
+pub use config::SimConfig;
+pub use contact::mirror::{MirrorPair, MirrorPairs, SymmetryPlane};
+pub use contact::PairKernel;
 pub use counters::{PhaseMicros, PhaseTimes};
 pub use domain::Domain;
 pub use error::EngineError;
-pub use forces::PairKernel;
-pub use grid::Grid;
+pub use io::vtk;
 pub use materials::{MaterialTable, PairMatrix};
-pub use neighbor::NeighborList;
 pub use particles::{ParticleSpec, Particles};
+pub use region::Region;
 pub use seeded_rng::Rng;
 pub use simulation::Simulation;
-pub use symmetry::{MirrorPairs, SymmetryPlane};
 pub use walls::{Wall, WallLoad, WallMotion, WallShape};
 
 pub use dem_contact;

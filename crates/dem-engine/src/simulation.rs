@@ -5,17 +5,20 @@ use std::ops::Range;
 use dem_contact::{rayleigh_time_step, ContactLaw, HertzMindlinJkr, PairCoefficients, Vec3};
 use rayon::prelude::*;
 
+use crate::broad_phase::grid::Grid;
+use crate::broad_phase::neighbor::{BuildInput, NeighborList};
 use crate::config::SimConfig;
+use crate::contact::kernel::Shared;
+use crate::contact::mirror::MirrorPairs;
+use crate::contact::pass::pair_forces;
+use crate::contact::PairKernel;
 use crate::counters::{Counters, PhaseTimes};
 use crate::error::EngineError;
-use crate::forces::{pair_forces, wall_forces, Motion, PairKernel, Shared, WallNow};
-use crate::grid::Grid;
 use crate::integrate::{start_chunk, ChunkState, PassSummary, StartStep};
 use crate::materials::{MaterialTable, PairMatrix};
-use crate::neighbor::{BuildInput, NeighborList};
 use crate::particles::{ParticleSpec, Particles};
-use crate::symmetry::MirrorPairs;
-use crate::wall_contacts::{MeshCandidates, PlaneCandidates, WallContacts};
+use crate::walls::contacts::{MeshCandidates, PlaneCandidates, WallContacts};
+use crate::walls::pass::{wall_forces, Motion, WallNow};
 use crate::walls::{Wall, WallLoad};
 
 /// Particles per chunk of the integrator's passes (fixed: results never

@@ -21,11 +21,9 @@ use serde::{Deserialize, Serialize};
 use crate::checks::{bad, fill_growing, radius_and_extents, settle_detector, soil_sizes};
 use crate::fidelity::Fidelity;
 use crate::observables::{Observables, Profile, Provenance};
-use crate::repose_angle::{read_angles, AngleDefinition, AngleRules};
+use crate::repose_angle::{read_angles, slope_angle, AngleDefinition, AngleRules};
 use crate::soil::{SoilModel, MIRROR, SCALED_SIDE, WALL};
-use crate::surface::{
-    ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile,
-};
+use crate::surface::{ends_in_a_face, mean_change, surface_profile, top_intact_to, SurfaceProfile};
 use crate::ScenarioError;
 
 /// How the lateral wall goes.

@@ -43,12 +43,13 @@ pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
 pub use observables::{Observables, Profile, Provenance, Scalar};
 pub use repose_angle::{
-    face, line_fit, read_angles, top_to_toe, AngleDefinition, AngleReading, AngleReadings, AngleRules,
+    face, line_fit, read_angles, slope_angle, top_to_toe, AngleDefinition, AngleReading, AngleReadings,
+    AngleRules,
 };
 pub use sample_cell::CohesionFrom;
 pub use shear::{overlap_area, run_shear, run_shear_with, ShearConfig};
 pub use soil::{SoilModel, MIRROR, SCALED_SIDE, SOIL, WALL};
-pub use surface::{ends_in_a_face, mean_change, slope_angle, surface_profile, top_intact_to, SurfaceProfile};
+pub use surface::{ends_in_a_face, mean_change, surface_profile, top_intact_to, SurfaceProfile};
 pub use wall_friction::{run_wall_friction, run_wall_friction_with, WallFrictionConfig};
 
 use thiserror::Error;

@@ -401,6 +401,23 @@ pub fn top_to_toe(p: &SurfaceProfile, rules: &AngleRules, peak_before: f64) -> O
     })
 }
 
+/// Slope angle (degrees) of the descending part of a profile between the
+/// given fractions of its peak height; `None` when fewer than three
+/// stations fall in that band: the line fit of
+/// [`line_fit`], whose docs give the rule. The peak is
+/// the highest station at x ≤ `peak_before` (the box's end for a collapse:
+/// the heap that stays against the back wall, so that a chunk of cohesive
+/// soil that broke off and toppled onto the floor further out is not taken
+/// for the heap).
+pub fn slope_angle(
+    p: &SurfaceProfile,
+    low_fraction: f64,
+    high_fraction: f64,
+    peak_before: f64,
+) -> Option<f64> {
+    line_fit(p, (low_fraction, high_fraction), peak_before).map(|r| r.angle_deg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

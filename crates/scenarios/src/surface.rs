@@ -11,8 +11,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::repose_angle::line_fit;
-
 /// Surface heights h(x) at stations.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SurfaceProfile {
@@ -62,25 +60,8 @@ pub fn surface_profile(
     SurfaceProfile { x, h }
 }
 
-/// Slope angle (degrees) of the descending part of a profile between the
-/// given fractions of its peak height; `None` when fewer than three
-/// stations fall in that band: the line fit of
-/// [`crate::repose_angle::line_fit`], whose docs give the rule. The peak is
-/// the highest station at x ≤ `peak_before` (the box's end for a collapse:
-/// the heap that stays against the back wall, so that a chunk of cohesive
-/// soil that broke off and toppled onto the floor further out is not taken
-/// for the heap).
-pub fn slope_angle(
-    p: &SurfaceProfile,
-    low_fraction: f64,
-    high_fraction: f64,
-    peak_before: f64,
-) -> Option<f64> {
-    line_fit(p, (low_fraction, high_fraction), peak_before).map(|r| r.angle_deg)
-}
-
 /// Whether the profile, walked from its peak at x ≤ `peak_before` as
-/// [`slope_angle`] walks it, ends (an empty station or the end of the
+/// [`crate::slope_angle`] walks it, ends (an empty station or the end of the
 /// profile) before it ever drops below `low_fraction` of the peak: the
 /// material ends in a vertical face, a block (standing or slid), not a heap.
 pub fn ends_in_a_face(p: &SurfaceProfile, low_fraction: f64, peak_before: f64) -> bool {

@@ -6,7 +6,7 @@
 //! Options: `--n N --model hertz|jkr --threads T --settle S --steps K
 //! --paired`.
 
-use dem_bench::bed::{run_args, BedArgs};
+use dem_bench::args::{run_args, BedArgs};
 
 fn main() {
     let args = match BedArgs::parse(std::env::args().skip(1)) {

@@ -1,8 +1,10 @@
 //! Walls: infinite planes and triangle meshes, with prescribed motion and
 //! removal, reporting the load particles exert on them.
 
+pub(crate) mod contacts;
 pub(crate) mod mesh;
 mod motion;
+pub(crate) mod pass;
 mod plane;
 mod stl;
 

@@ -11,15 +11,15 @@ use std::path::Path;
 use dem_contact::{ContactLaw, Vec3};
 use serde::{Deserialize, Serialize};
 
+use crate::broad_phase::grid::Grid;
+use crate::broad_phase::neighbor::NeighborList;
 use crate::config::SimConfig;
+use crate::contact::mirror::MirrorPairs;
 use crate::error::EngineError;
-use crate::grid::Grid;
 use crate::materials::MaterialTable;
-use crate::neighbor::NeighborList;
 use crate::particles::Particles;
 use crate::simulation::Simulation;
-use crate::symmetry::MirrorPairs;
-use crate::wall_contacts::{MeshCandidates, PlaneCandidates, WallContacts};
+use crate::walls::contacts::{MeshCandidates, PlaneCandidates, WallContacts};
 use crate::walls::{Wall, WallLoad};
 
 /// Format 2: the neighbour list in per-block rows with compact pair states.

@@ -46,10 +46,10 @@ use dem_contact::{ContactHistory, ContactLaw, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::kernel::{contact_kernel, Other, PairOut, Shared};
+use crate::broad_phase::neighbor::BuildInput;
 use crate::domain::Domain;
 use crate::error::EngineError;
-use crate::forces::{contact_kernel, Other, PairOut, Shared};
-use crate::neighbor::BuildInput;
 
 /// A plane of mirror symmetry normal to a coordinate axis; the particles
 /// live below it.

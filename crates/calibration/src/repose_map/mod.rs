@@ -15,6 +15,8 @@
 //! give a heap whose angle lies in `band_deg`: what a calibration needs to
 //! hit a measured angle reliably.
 
+mod plot;
+
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -22,12 +24,13 @@ use std::path::{Path, PathBuf};
 use scenarios::{AngleDefinition, CollapseConfig, Observables, SoilModel};
 use serde::{Deserialize, Serialize};
 
-use crate::collapse_plots::{collapse_profile, repose_map_plot};
+use crate::collapse_plots::collapse_profile;
 use crate::error::CalibError;
 use crate::record::run_spec;
 use crate::report_md::write_atomic;
 use crate::run_spec::Scenario;
 use crate::runner::Runner;
+use plot::repose_map_plot;
 
 /// What to map. The default is the 50 mm walled slice's soil of
 /// `data/collapse/slice_50mm.json` (G 7.07 MPa, μs 0.36, μr 0.30,

@@ -3,7 +3,7 @@
 //! # Layout
 //!
 //! Particles are split into blocks of `block` consecutive indices, the
-//! blocks of the deterministic parallel pair loop (`forces.rs`). Each block
+//! blocks of the deterministic parallel pair loop (`contact/pass.rs`). Each block
 //! owns its rows: row i holds the partners j > i (current indices) with
 //! `j − i ≤ reach · block` within `r_i + r_j + gap + skin`, sorted, each with a
 //! compact [`PairState`] (24 bytes) and, only when the contact law says it
@@ -43,8 +43,8 @@ use dem_contact::{ContactHistory, HistoryNeeds, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::broad_phase::grid::Grid;
 use crate::domain::Domain;
-use crate::grid::Grid;
 use crate::materials::PairMatrix;
 use crate::particles::Particles;
 
@@ -293,7 +293,7 @@ pub struct NeighborList {
     pub block: usize,
     /// How many blocks beyond its own a near pair may reach: a near pair
     /// has `j − i ≤ reach · block` (1, 2 or 4; `reach · block` is at most
-    /// [`MAX_BLOCK`]). 1 in checkpoints written before it was recorded.
+    /// `MAX_BLOCK`, 65 536). 1 in checkpoints written before it was recorded.
     #[serde(default = "one")]
     pub reach: usize,
     /// Particles at the last build.

@@ -11,7 +11,7 @@ use dem_contact::{ContactHistory, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::grid::Grid;
+use crate::broad_phase::grid::Grid;
 use crate::materials::PairMatrix;
 use crate::particles::Particles;
 use crate::walls::{closest_point_on_triangle, Plane, Wall, WallShape};

@@ -5,7 +5,7 @@
 //! reach joins a batch of four, and a full batch is evaluated at once and
 //! then added into the forces and torques in the order its pairs were
 //! found. Every pair's force is computed with the scalar kernel's
-//! operations in its order ([`crate::forces::contact_kernel`]) and the
+//! operations in its order ([`super::kernel::contact_kernel`]) and the
 //! sums receive the same numbers in the same order, so the results are
 //! the scalar loop's bit for bit (tests `four_lane_pair_loop_keeps_every_bit`
 //! and the benchmark's state hash). A batch may span rows: a pair's force
@@ -16,8 +16,8 @@ use std::sync::MutexGuard;
 use dem_contact::lanes::{F4, V4};
 use dem_contact::{ContactsX4, HertzMindlinJkr, Vec3};
 
-use crate::forces::{in_reach, Shared, Window};
-use crate::neighbor::{to_f64, BlockRows, HistorySlot, PairState};
+use super::kernel::{in_reach, Shared, Window};
+use crate::broad_phase::neighbor::{to_f64, BlockRows, HistorySlot, PairState};
 
 /// Pairs in reach waiting for a batch.
 #[derive(Default)]
