@@ -4,8 +4,8 @@
 use dem_contact::ContactLaw;
 use scenarios::{
     run_collapse_with, run_compression_with, run_furrow_with, run_shear_with, run_wall_friction_with,
-    CollapseConfig, CompressionConfig, FurrowConfig, Observables, Provenance, ShearConfig, SoilModel,
-    WallFrictionConfig,
+    CollapseConfig, CompressionConfig, FurrowConfig, Observables, Provenance, ScenarioKind, ShearConfig,
+    SoilModel, WallFrictionConfig,
 };
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -35,6 +35,21 @@ pub enum Scenario {
     /// A closed-form angle of repose (see [`SyntheticAngle`]): tests the
     /// pipeline's statistics and bookkeeping in milliseconds.
     Synthetic(SyntheticAngle),
+}
+
+impl Scenario {
+    /// Which scenario of the catalogue it is ([`ScenarioKind`]); `None`
+    /// for the closed-form angle, which is no simulation.
+    pub fn kind(&self) -> Option<ScenarioKind> {
+        match self {
+            Scenario::Collapse(_) => Some(ScenarioKind::Collapse),
+            Scenario::Furrow(_) => Some(ScenarioKind::Furrow),
+            Scenario::Shear(_) => Some(ScenarioKind::Shear),
+            Scenario::Compression(_) => Some(ScenarioKind::Compression),
+            Scenario::WallFriction(_) => Some(ScenarioKind::WallFriction),
+            Scenario::Synthetic(_) => None,
+        }
+    }
 }
 
 /// A closed-form "collapse": `angle* = intercept + Σ slope·value +

@@ -45,9 +45,9 @@
 use seeded_rng::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::catalog::ScenarioKind;
 use crate::measurement::{Experiment, Measured};
 use crate::model_spec::ParamSet;
+use scenarios::ScenarioKind;
 
 /// The scatter of the surrogate's "simulations" (one standard deviation).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

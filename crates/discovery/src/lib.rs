@@ -18,7 +18,6 @@
 //! the measurement's uncertainty with the standard error of the simulated
 //! replicate mean, so a noisy simulation cannot pass for a failing model.
 
-mod catalog;
 pub mod closed_form;
 pub mod compare;
 pub mod diagnose;
@@ -37,7 +36,6 @@ pub mod rivals;
 mod simulate;
 pub mod synth;
 
-pub use catalog::{observables, ObservableInfo, ScenarioKind, Shape};
 pub use closed_form::{ClosedForm, ClosedFormScatter};
 pub use compare::{compare, Comparison, Residual};
 pub use diagnose::{diagnose, CandidateTest, DiagnoseOptions, Diagnosis};
@@ -50,5 +48,6 @@ pub use model_spec::{soil_model, FreeParameter, ModelSpec, ParamSet};
 pub use propose::{propose, Proposal, ProposeOptions};
 pub use removal::RemovalTest;
 pub use rivals::{Rival, RivalReport, Screened};
+pub use scenarios::{ObservableInfo, ScenarioKind, Shape};
 pub use simulate::{extract, predict, Batch, Engine, FnSimulator, Prediction, Simulator};
 pub use synth::{synth, Noise};

@@ -11,8 +11,8 @@ use std::path::Path;
 use scenarios::AngleDefinition;
 use serde::{Deserialize, Serialize};
 
-use crate::catalog::{self, ScenarioKind, Shape};
 use crate::error::{invalid, DiscoveryError};
+use scenarios::{ScenarioKind, Shape};
 
 /// A set of experiments on one soil.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -233,8 +233,8 @@ impl Measured {
     }
 
     fn validate(&self, file: &str, place: &str, kind: ScenarioKind) -> Result<(), DiscoveryError> {
-        let Some(info) = catalog::find(kind, &self.name) else {
-            let known: Vec<&str> = catalog::observables(kind).iter().map(|o| o.name).collect();
+        let Some(info) = kind.find(&self.name) else {
+            let known: Vec<&str> = kind.observables().iter().map(|o| o.name).collect();
             return invalid(
                 file,
                 place,

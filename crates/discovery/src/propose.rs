@@ -33,7 +33,6 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::catalog::ScenarioKind;
 use crate::effects::Registry;
 use crate::error::DiscoveryError;
 use crate::fit::{FitOptions, FitReport};
@@ -42,6 +41,7 @@ use crate::measurement::{Conditions, MeasurementSet};
 use crate::model_spec::ParamSet;
 use crate::simulate::{predict, Simulator};
 use crate::synth::{Noise, Plan, PlannedExperiment, PlannedObservable};
+use scenarios::ScenarioKind;
 
 /// Options of the proposal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

@@ -8,12 +8,12 @@ use scenarios::{
     CollapseConfig, CompressionConfig, Fidelity, FurrowConfig, Observables, ShearConfig, WallFrictionConfig,
 };
 
-use crate::catalog::ScenarioKind;
 use crate::closed_form::ClosedForm;
 use crate::effects::Registry;
 use crate::error::DiscoveryError;
 use crate::measurement::{Experiment, MeasurementSet};
 use crate::model_spec::{soil_model, ParamSet};
+use scenarios::ScenarioKind;
 
 /// Simulated values `[point][seed][observation]`, observations in
 /// [`MeasurementSet::observations`] order (NaN where a run could not

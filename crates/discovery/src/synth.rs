@@ -4,12 +4,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::catalog::{self, ScenarioKind, Shape};
 use crate::effects::Registry;
 use crate::error::{invalid, DiscoveryError};
 use crate::measurement::{Conditions, Experiment, Measured, MeasurementSet};
 use crate::model_spec::ModelSpec;
 use crate::simulate::{predict, Simulator};
+use scenarios::{ScenarioKind, Shape};
 
 /// What to measure: experiments with their conditions and observables
 /// (stations for profiles), no values.
@@ -101,7 +101,7 @@ impl Plan {
         for e in &self.experiments {
             for o in &e.observables {
                 let place = format!("experiment \"{}\" / observable \"{}\"", e.name, o.name);
-                match catalog::find(e.scenario, &o.name) {
+                match e.scenario.find(&o.name) {
                     None => {
                         return invalid(
                             file,
@@ -137,7 +137,7 @@ impl Plan {
                         .observables
                         .iter()
                         .map(|o| {
-                            let info = catalog::find(e.scenario, &o.name).expect("validated");
+                            let info = e.scenario.find(&o.name).expect("validated");
                             let profile = match info.shape {
                                 Shape::Profile(xu) => Some(xu),
                                 Shape::Scalar => None,

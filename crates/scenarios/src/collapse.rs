@@ -20,11 +20,29 @@ use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, fill_growing, radius_and_extents, settle_detector, soil_sizes};
 use crate::fidelity::Fidelity;
-use crate::observables::{Observables, Profile, Provenance};
+use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::repose_angle::{read_angles, slope_angle, AngleDefinition, AngleRules};
 use crate::soil::{SoilModel, MIRROR, SCALED_SIDE, WALL};
 use crate::surface::{ends_in_a_face, mean_change, surface_profile, top_intact_to, SurfaceProfile};
 use crate::ScenarioError;
+
+/// What a run gives: the catalogue's entries ([`crate::ScenarioKind::observables`]).
+pub const OBSERVABLES: &[ObservableInfo] = &[
+    scalar(
+        "angle_of_repose",
+        "deg",
+        "slope of the heap left by the collapse, read by the experiment's angle_definition",
+    ),
+    scalar(
+        "angle_line_fit",
+        "deg",
+        "the slope's least-squares line between 20 % and 80 % of the peak height",
+    ),
+    scalar("angle_face", "deg", "the steepest coherent segment of the surface (the inclined face)"),
+    scalar("angle_top_to_toe", "deg", "the line from the crest to the toe"),
+    scalar("runout_length", "m", "how far the soil flowed beyond the box"),
+    profile("surface", "m", "m", "heap surface height h(x) from the open side's far wall"),
+];
 
 /// How the lateral wall goes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

@@ -29,13 +29,21 @@ use serde::{Deserialize, Serialize};
 
 use crate::checks::{bad, integral_time, positive};
 use crate::fidelity::Fidelity;
-use crate::observables::{Observables, Profile, Provenance};
+use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::sample_cell::CohesionFrom;
 use crate::sample_cell::{
     check_cell, check_material, in_cell, prepare, switch_on, Cell, Rings, Sample, Servo,
 };
 use crate::soil::SoilModel;
 use crate::ScenarioError;
+
+/// What a run gives: the catalogue's entries ([`crate::ScenarioKind::observables`]).
+pub const OBSERVABLES: &[ObservableInfo] = &[
+    scalar("max_loading_strain", "", "vertical strain at the highest stress, from the seated height"),
+    scalar("rebound_strain", "", "strain recovered on unloading to the seating stress"),
+    scalar("rebound_ratio", "", "recovered share of the largest compression"),
+    profile("loading_strain", "Pa", "", "vertical strain versus the stress of each loading stage"),
+];
 
 /// The confined compression set-up (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

@@ -42,10 +42,30 @@ use serde::{Deserialize, Serialize};
 use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
 use crate::fidelity::Fidelity;
 use crate::furrow_section::measure_section;
-use crate::observables::{Observables, Profile, Provenance};
+use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::soil::{SoilModel, WALL};
 use crate::surface::surface_profile;
 use crate::ScenarioError;
+
+/// What a run gives: the catalogue's entries ([`crate::ScenarioKind::observables`]).
+pub const OBSERVABLES: &[ObservableInfo] = &[
+    scalar("furrow_width_mean", "m", "furrow width (paper Fig. 10) averaged over stations"),
+    scalar("furrow_depth_mean", "m", "furrow depth (paper Fig. 10) averaged over stations"),
+    scalar("draught_force_mean", "N", "steady draught force on the opener"),
+    scalar("vertical_force_mean", "N", "steady vertical force on the opener"),
+    profile("furrow_width", "m", "m", "furrow width at stations along the bin"),
+    profile("furrow_depth", "m", "m", "furrow depth at stations along the bin"),
+    profile("draught_force", "s", "N", "draught force on the opener against time (a load cell's trace)"),
+    profile("vertical_force", "s", "N", "vertical force on the opener against time"),
+    profile(
+        "section_1",
+        "m",
+        "m",
+        "furrow cross-section: surface height across the bin at the first station",
+    ),
+    profile("section_2", "m", "m", "furrow cross-section at the second station"),
+    profile("section_3", "m", "m", "furrow cross-section at the third station"),
+];
 
 /// The furrow opener.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

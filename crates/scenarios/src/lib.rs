@@ -20,6 +20,7 @@
 //! ([`measure_section`], the paper's Fig. 10 and Eq. 8), and the
 //! Mohr-Coulomb fit of a shear test ([`fit_mohr_coulomb`]).
 
+mod catalog;
 mod checks;
 mod collapse;
 mod compression;
@@ -35,13 +36,14 @@ mod soil;
 mod surface;
 mod wall_friction;
 
+pub use catalog::ScenarioKind;
 pub use collapse::{run_collapse, run_collapse_with, CollapseConfig, Release};
 pub use compression::{run_compression, run_compression_with, CompressionConfig};
 pub use fidelity::Fidelity;
 pub use furrow::{opener_mesh, run_furrow, run_furrow_with, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
-pub use observables::{Observables, Profile, Provenance, Scalar};
+pub use observables::{ObservableInfo, Observables, Profile, Provenance, Scalar, Shape};
 pub use repose_angle::{
     face, line_fit, read_angles, slope_angle, top_to_toe, AngleDefinition, AngleReading, AngleReadings,
     AngleRules,

@@ -88,3 +88,38 @@ impl Observables {
         self.scalars.get(name).map(|s| s.value)
     }
 }
+
+/// Scalar or profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    /// One value.
+    Scalar,
+    /// Values at stations x (with the unit of x).
+    Profile(&'static str),
+}
+
+/// One observable a scenario produces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ObservableInfo {
+    /// Name, as in [`Observables`].
+    pub name: &'static str,
+    /// Unit of the value (y for a profile).
+    pub unit: &'static str,
+    /// Scalar or profile.
+    pub shape: Shape,
+    /// What it is, for people.
+    pub about: &'static str,
+}
+
+pub(crate) const fn scalar(name: &'static str, unit: &'static str, about: &'static str) -> ObservableInfo {
+    ObservableInfo { name, unit, shape: Shape::Scalar, about }
+}
+
+pub(crate) const fn profile(
+    name: &'static str,
+    x: &'static str,
+    unit: &'static str,
+    about: &'static str,
+) -> ObservableInfo {
+    ObservableInfo { name, unit, shape: Shape::Profile(x), about }
+}

@@ -41,12 +41,20 @@ use serde::{Deserialize, Serialize};
 use crate::checks::{bad, integral_time, normal_stresses, positive};
 use crate::fidelity::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
-use crate::observables::{Observables, Profile, Provenance};
+use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::sample_cell::{
     check_cell, check_material, in_cell, prepare, switch_on, Cell, CohesionFrom, Rings, Sample, Servo,
 };
 use crate::soil::SoilModel;
 use crate::ScenarioError;
+
+/// What a run gives: the catalogue's entries ([`crate::ScenarioKind::observables`]).
+pub const OBSERVABLES: &[ObservableInfo] = &[
+    scalar("friction_angle", "deg", "Mohr-Coulomb internal friction angle"),
+    scalar("cohesion", "Pa", "Mohr-Coulomb cohesion"),
+    scalar("cohesion_force", "N", "cohesion times the box area (the paper reports newtons)"),
+    profile("peak_shear_stress", "Pa", "Pa", "peak shear stress versus normal stress"),
+];
 
 /// The direct shear set-up (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

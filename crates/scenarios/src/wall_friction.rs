@@ -40,13 +40,25 @@ use serde::{Deserialize, Serialize};
 use crate::checks::{bad, integral_time, normal_stresses, positive};
 use crate::fidelity::Fidelity;
 use crate::mohr_coulomb::fit_mohr_coulomb;
-use crate::observables::{Observables, Profile, Provenance};
+use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::sample_cell::CohesionFrom;
 use crate::sample_cell::{
     check_cell, check_material, in_cell, prepare, switch_on, Cell, Rings, Sample, Servo,
 };
 use crate::soil::SoilModel;
 use crate::ScenarioError;
+
+/// What a run gives: the catalogue's entries ([`crate::ScenarioKind::observables`]).
+pub const OBSERVABLES: &[ObservableInfo] = &[
+    scalar("wall_friction_angle", "deg", "slope of the wall yield locus (soil sliding on the wall material)"),
+    scalar("wall_adhesion", "Pa", "intercept of the wall yield locus"),
+    profile(
+        "wall_shear_stress",
+        "Pa",
+        "Pa",
+        "steady shear stress on the plate versus the normal stress on the lid",
+    ),
+];
 
 /// The wall friction set-up (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
