@@ -5,7 +5,8 @@
 //!
 //! An effect that replaces several others (`EffectInfo::excludes`: EEPA
 //! replaces JKR and plastic unloading) is also swapped for all of them at
-//! once.
+//! once, both ways: the pair in place of EEPA, and EEPA in place of the
+//! pair when the best form holds both.
 //!
 //! The rule is Akaike's information criterion with σ known, AIC = χ² + 2k
 //! (k free parameters), and the margin ΔAIC ≤ 2 (Burnham and Anderson
@@ -166,6 +167,7 @@ pub(crate) fn search_rivals(
     let mut found: Vec<(Rival, FitReport)> = Vec::new();
     let mut skipped = Vec::new();
     let mut screened = Vec::new();
+    let mut own_errors: Vec<(String, f64)> = Vec::new();
     for name in under_test {
         let info = registry
             .effect(name)
@@ -206,6 +208,7 @@ pub(crate) fn search_rivals(
             .find(|(c, _)| c == name)
             .map_or(f64::INFINITY, |(_, chi2)| (chi2 - best.comparison.chi2).abs());
         let tolerance = screen.max(own_error);
+        own_errors.push((name.clone(), own_error));
         for (c, swapped) in swaps {
             let change = format!("{c} in place of {name}");
             let first_order = predicted.iter().find(|(n, _)| *n == c).map(|(_, chi2)| *chi2);
@@ -247,6 +250,58 @@ pub(crate) fn search_rivals(
                 }
             }
         }
+    }
+    // The other direction of a two-for-one swap: a candidate that replaces
+    // several effects of the best form (EEPA in place of JKR and plastic
+    // unloading), screened at the form without them all.
+    for c in candidates.iter().filter(|c| !best.model.effects.contains(c)) {
+        let Some(cinfo) = registry.effect(c) else { continue };
+        let group: Vec<&String> = cinfo.excludes.iter().filter(|e| under_test.contains(e)).collect();
+        if group.len() < 2
+            || !cinfo.excludes.iter().all(|e| !best.model.effects.contains(e) || group.contains(&e))
+        {
+            continue;
+        }
+        let mut reduced = best.model.clone();
+        for e in &group {
+            let info = registry
+                .effect(e)
+                .ok_or_else(|| DiscoveryError::Refused(format!("unknown effect \"{e}\"")))?;
+            reduced = reduced.without_effect(&info)?;
+        }
+        let change =
+            format!("{c} in place of {}", group.iter().map(|e| e.as_str()).collect::<Vec<_>>().join(" + "));
+        let swapped = reduced.with_effect(&cinfo, cinfo.probe)?;
+        if let Some(why) = book.too_small(&swapped) {
+            skipped.push(why);
+            continue;
+        }
+        // The members' own first-order errors bound how far the screen is
+        // trusted here, as for a one-for-one swap.
+        let tolerance =
+            own_errors.iter().filter(|(n, _)| group.contains(&n)).fold(screen, |t, (_, e)| t.max(*e));
+        if screen.is_finite() {
+            let at = book.fit(&reduced)?;
+            let predicted = book
+                .scores(&at, std::slice::from_ref(c))?
+                .ranked
+                .iter()
+                .find(|t| t.error.is_none() && t.predicted_chi2.is_finite() && t.effect.name == *c)
+                .map(|t| t.predicted_chi2);
+            if let Some(chi2) = predicted {
+                let delta = chi2 + 2.0 * swapped.free.len() as f64 - best_aic;
+                if delta > margin + tolerance {
+                    screened.push(Screened {
+                        effects: swapped.effects.clone(),
+                        change,
+                        predicted_delta_aic: delta,
+                        tolerance,
+                    });
+                    continue;
+                }
+            }
+        }
+        found.push(fit_swap(book, &swapped, change, coarse, best_aic, margin + tolerance)?);
     }
     let mut me = Rival::of(best, String::new());
     let better = found

@@ -320,3 +320,27 @@ fn a_set_too_small_for_the_model_is_refused_by_name() {
         "{e}"
     );
 }
+
+/// With JKR and plastic unloading both in the best form, the rival search
+/// also weighs EEPA in place of the pair (the law that replaces both): it
+/// is listed, refitted or screened, and on data made with the pair it is
+/// not a rival.
+#[test]
+fn eepa_is_weighed_in_place_of_jkr_and_plasticity() {
+    let reg = Registry::new();
+    let base = base(&reg);
+    let sim = ClosedForm::default();
+    let truth = base
+        .with_effect(&reg.effect("jkr").unwrap(), 2.0)
+        .unwrap()
+        .with_effect(&reg.effect("plasticity").unwrap(), 0.4)
+        .unwrap();
+    let data = synth(&sim, &truth, &plan("plan_five_test.json"), 500, &Noise::default(), &reg).unwrap();
+    let r = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
+    assert_eq!(sorted(r.model.effects.clone()), sorted(truth.effects.clone()));
+    let rv = r.rivals.as_ref().unwrap();
+    let change = "eepa in place of jkr + plasticity";
+    let listed = rv.rejected.iter().map(|x| &x.change).chain(rv.screened.iter().map(|x| &x.change));
+    assert!(listed.clone().any(|c| c == change), "not weighed: {:?}", listed.collect::<Vec<_>>());
+    assert!(rv.rivals.iter().all(|x| x.change != change), "{}", rv.conclusion);
+}
