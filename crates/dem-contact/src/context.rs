@@ -105,6 +105,7 @@ impl ContactGeometry {
     /// Builds the geometry of solid sphere i against solid sphere j (or a
     /// wall when `radius_j`/`mass_j` are infinite), deriving R*, m* and the
     /// moments of inertia.
+    #[inline]
     pub fn new(overlap: f64, normal: Vec3, radius_i: f64, radius_j: f64, mass_i: f64, mass_j: f64) -> Self {
         Self {
             overlap,

@@ -64,15 +64,18 @@ pub struct PairState {
     pub contact_radius: f64,
 }
 
+#[inline]
 fn to_f32(v: &Vec3) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
+#[inline]
 pub(crate) fn to_f64(v: &[f32; 3]) -> Vec3 {
     Vec3::new(v[0] as f64, v[1] as f64, v[2] as f64)
 }
 
 /// The history the laws see, from a stored state and its optional parts.
+#[inline]
 fn unpack(s: &PairState, rolling: Option<&[f32; 3]>, max_overlap: Option<f64>) -> ContactHistory {
     ContactHistory {
         tangential: to_f64(&s.tangential),
@@ -84,6 +87,7 @@ fn unpack(s: &PairState, rolling: Option<&[f32; 3]>, max_overlap: Option<f64>) -
 }
 
 /// The stored state of a history (its optional parts go separately).
+#[inline]
 fn pack(h: &ContactHistory) -> PairState {
     PairState { tangential: to_f32(&h.tangential), flags: h.flags, contact_radius: h.contact_radius }
 }
