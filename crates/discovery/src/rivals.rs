@@ -212,17 +212,9 @@ pub(crate) fn search_rivals(
         for (c, swapped) in swaps {
             let change = format!("{c} in place of {name}");
             let first_order = predicted.iter().find(|(n, _)| *n == c).map(|(_, chi2)| *chi2);
-            if let Some(chi2) = first_order {
-                let delta = chi2 + 2.0 * swapped.free.len() as f64 - best_aic;
-                if delta > margin + tolerance {
-                    screened.push(Screened {
-                        effects: swapped.effects.clone(),
-                        change,
-                        predicted_delta_aic: delta,
-                        tolerance,
-                    });
-                    continue;
-                }
+            if let Some(s) = screened_out(first_order, &swapped, &change, best_aic, margin, tolerance) {
+                screened.push(s);
+                continue;
             }
             found.push(fit_swap(book, &swapped, change, coarse, best_aic, margin + tolerance)?);
         }
@@ -288,17 +280,9 @@ pub(crate) fn search_rivals(
                 .iter()
                 .find(|t| t.error.is_none() && t.predicted_chi2.is_finite() && t.effect.name == *c)
                 .map(|t| t.predicted_chi2);
-            if let Some(chi2) = predicted {
-                let delta = chi2 + 2.0 * swapped.free.len() as f64 - best_aic;
-                if delta > margin + tolerance {
-                    screened.push(Screened {
-                        effects: swapped.effects.clone(),
-                        change,
-                        predicted_delta_aic: delta,
-                        tolerance,
-                    });
-                    continue;
-                }
+            if let Some(s) = screened_out(predicted, &swapped, &change, best_aic, margin, tolerance) {
+                screened.push(s);
+                continue;
             }
         }
         found.push(fit_swap(book, &swapped, change, coarse, best_aic, margin + tolerance)?);
@@ -387,6 +371,26 @@ pub(crate) fn search_rivals(
         },
         better,
     ))
+}
+
+/// The screen's verdict on a swap whose first-order χ² is `first_order`
+/// (none: not screened): screened out when its predicted ΔAIC exceeds the
+/// margin by more than the tolerance.
+fn screened_out(
+    first_order: Option<f64>,
+    swapped: &crate::model_spec::ModelSpec,
+    change: &str,
+    best_aic: f64,
+    margin: f64,
+    tolerance: f64,
+) -> Option<Screened> {
+    let delta = first_order? + 2.0 * swapped.free.len() as f64 - best_aic;
+    (delta > margin + tolerance).then(|| Screened {
+        effects: swapped.effects.clone(),
+        change: change.to_string(),
+        predicted_delta_aic: delta,
+        tolerance,
+    })
 }
 
 /// The fit of a swapped form: with `coarse` iterations, the coarse fit
