@@ -249,8 +249,10 @@ pub(crate) fn search_rivals(
     for c in candidates.iter().filter(|c| !best.model.effects.contains(c)) {
         let Some(cinfo) = registry.effect(c) else { continue };
         let group: Vec<&String> = cinfo.excludes.iter().filter(|e| under_test.contains(e)).collect();
+        // Only the search's own additions are swapped: an excluded effect
+        // the user's starting model holds keeps the swap out.
         if group.len() < 2
-            || !cinfo.excludes.iter().all(|e| !best.model.effects.contains(e) || group.contains(&e))
+            || cinfo.excludes.iter().any(|e| best.model.effects.contains(e) && !group.contains(&e))
         {
             continue;
         }
@@ -393,10 +395,12 @@ fn screened_out(
     })
 }
 
-/// The fit of a swapped form: with `coarse` iterations, the coarse fit
-/// first, and the full fit (from the coarse fit's point) only when the
-/// coarse fit is incomplete and its ΔAIC lies within `within`; an
-/// incomplete coarse fit beyond it is returned marked so. A coarse fit
+/// The fit of a swapped form: with `coarse` iterations and a finite
+/// `within`, the coarse fit first, and the full fit (from the coarse fit's
+/// point) only when the coarse fit is incomplete and its ΔAIC lies within
+/// `within`; an incomplete coarse fit beyond it is returned marked so. An
+/// infinite `within` (no screen, or a screen that cannot be trusted) would
+/// pass every coarse fit on: the form is then fitted in full at once. A coarse fit
 /// stands for its form in the book only when complete: a later use of the
 /// form (adopted as better, a removal test) otherwise fits it in full.
 fn fit_swap(
@@ -407,7 +411,7 @@ fn fit_swap(
     best_aic: f64,
     within: f64,
 ) -> Result<(Rival, FitReport), DiscoveryError> {
-    let Some(iterations) = coarse else {
+    let Some(iterations) = coarse.filter(|_| within.is_finite()) else {
         let f = book.fit(swapped)?;
         return Ok((Rival::of(&f, change), f));
     };
