@@ -69,7 +69,6 @@ pub(crate) struct ChunkState<'a> {
 #[inline]
 pub(crate) fn start_chunk(s: &StartStep<'_>, base: usize, c: ChunkState<'_>) -> PassSummary {
     let ChunkState { vel: v, omega: w, pos: x, force: f, torque: t, mass: m, radius: r } = c;
-    let have_reference = !s.reference.is_empty();
     let mut out = PassSummary::default();
     for k in 0..v.len() {
         half_kick(&mut v[k], &mut w[k], &f[k], &t[k], m[k], r[k], 0.5 * s.dt);
@@ -77,19 +76,25 @@ pub(crate) fn start_chunk(s: &StartStep<'_>, base: usize, c: ChunkState<'_>) -> 
         t[k] = Vec3::zeros();
         x[k] += v[k] * s.dt;
         s.domain.wrap(&mut x[k]);
-        let i = base + k;
-        if out.bad.is_none() && !(finite(&x[k]) && finite(&v[k]) && finite(&w[k])) {
-            out.bad = Some(i);
-        }
-        if !s.domain.contains(&x[k]) || s.regions.iter().any(|g| g.contains(&x[k])) {
-            out.leaving += 1;
-        }
-        if have_reference {
-            let r = crate::broad_phase::neighbor::to_f64(&s.reference[i]);
-            out.max_disp2 = out.max_disp2.max(s.domain.delta(&x[k], &r).norm_squared());
-        }
+        account(s, base + k, &x[k], &v[k], &w[k], &mut out);
     }
     out
+}
+
+/// The first pass's bookkeeping for particle `i` after its drift:
+/// finiteness, leaving the domain, displacement since the last build.
+#[inline(always)]
+pub(crate) fn account(s: &StartStep<'_>, i: usize, x: &Vec3, v: &Vec3, w: &Vec3, out: &mut PassSummary) {
+    if out.bad.is_none() && !(finite(x) && finite(v) && finite(w)) {
+        out.bad = Some(i);
+    }
+    if !s.domain.contains(x) || s.regions.iter().any(|g| g.contains(x)) {
+        out.leaving += 1;
+    }
+    if !s.reference.is_empty() {
+        let r = crate::broad_phase::neighbor::to_f64(&s.reference[i]);
+        out.max_disp2 = out.max_disp2.max(s.domain.delta(x, &r).norm_squared());
+    }
 }
 
 /// Half a velocity Verlet kick of a sphere: `v += f·(½dt/m)`,

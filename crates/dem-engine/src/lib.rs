@@ -30,6 +30,7 @@
 //! attract across a gap are found too.
 
 mod broad_phase;
+pub mod clumps;
 mod config;
 mod contact;
 mod counters;
@@ -48,6 +49,7 @@ pub mod walls;
 
 pub use broad_phase::grid::Grid;
 pub use broad_phase::neighbor::NeighborList;
+pub use clumps::{random_orientation, Bodies, ClumpShape, ClumpSpec, ClumpSphere, NO_BODY};
 pub use config::SimConfig;
 pub use contact::mirror::{MirrorPair, MirrorPairs, SymmetryPlane};
 pub use contact::PairKernel;
@@ -63,3 +65,4 @@ pub use simulation::Simulation;
 pub use walls::{Wall, WallLoad, WallMotion, WallShape};
 
 pub use dem_contact;
+pub use nalgebra;

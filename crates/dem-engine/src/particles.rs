@@ -27,6 +27,13 @@ pub struct Particles {
     pub material: Vec<u16>,
     /// Stable id, unique over the run.
     pub id: Vec<u64>,
+    /// The body (clump) each particle belongs to, [`crate::NO_BODY`] for a
+    /// free sphere; empty while the simulation holds no clump.
+    #[serde(default)]
+    pub body: Vec<u32>,
+    /// Each member's centre in its body's frame (m); empty with `body`.
+    #[serde(default)]
+    pub body_offset: Vec<Vec3>,
 }
 
 /// One particle to add.
@@ -79,6 +86,10 @@ impl Particles {
         self.mass.reserve_exact(n);
         self.material.reserve_exact(n);
         self.id.reserve_exact(n);
+        if !self.body.is_empty() {
+            self.body.reserve_exact(n);
+            self.body_offset.reserve_exact(n);
+        }
     }
 
     /// Drops every particle from index `len` on (a batch that failed).
@@ -92,6 +103,15 @@ impl Particles {
         self.mass.truncate(len);
         self.material.truncate(len);
         self.id.truncate(len);
+        if !self.body.is_empty() {
+            self.body.truncate(len);
+            self.body_offset.truncate(len);
+        }
+    }
+
+    /// Whether any particle belongs to a body (the per-body arrays exist).
+    pub fn has_bodies(&self) -> bool {
+        !self.body.is_empty()
     }
 
     pub(crate) fn push(&mut self, p: &ParticleSpec, mass: f64, id: u64) {
@@ -104,6 +124,20 @@ impl Particles {
         self.mass.push(mass);
         self.material.push(p.material);
         self.id.push(id);
+        if !self.body.is_empty() {
+            self.body.push(crate::NO_BODY);
+            self.body_offset.push(Vec3::zeros());
+        }
+    }
+
+    /// Appends a member sphere of body `body` at body-frame offset `offset`.
+    pub(crate) fn push_member(&mut self, p: &ParticleSpec, mass: f64, id: u64, body: u32, offset: Vec3) {
+        self.push(p, mass, id);
+        let n = self.len();
+        self.body.resize(n, crate::NO_BODY);
+        self.body_offset.resize(n, Vec3::zeros());
+        self.body[n - 1] = body;
+        self.body_offset[n - 1] = offset;
     }
 
     /// Reorders every array so that new index `k` holds old index `perm[k]`
@@ -157,6 +191,10 @@ impl Particles {
         apply(&mut gather(&mut self.mass));
         apply(&mut gather(&mut self.material));
         apply(&mut gather(&mut self.id));
+        if !self.body.is_empty() {
+            apply(&mut gather(&mut self.body));
+            apply(&mut gather(&mut self.body_offset));
+        }
     }
 
     /// Keeps only particles for which `keep[i]` is true, in order.
@@ -177,6 +215,10 @@ impl Particles {
         keep_only(&mut self.mass, keep);
         keep_only(&mut self.material, keep);
         keep_only(&mut self.id, keep);
+        if !self.body.is_empty() {
+            keep_only(&mut self.body, keep);
+            keep_only(&mut self.body_offset, keep);
+        }
     }
 
     /// Total kinetic energy, translational plus rotational (J).

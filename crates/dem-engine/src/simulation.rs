@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use crate::broad_phase::grid::Grid;
 use crate::broad_phase::neighbor::{BuildInput, NeighborList};
+use crate::clumps::{Bodies, ClumpTemplate, NO_BODY};
 use crate::config::SimConfig;
 use crate::contact::kernel::Shared;
 use crate::contact::mirror::MirrorPairs;
@@ -14,7 +15,7 @@ use crate::contact::pass::pair_forces;
 use crate::contact::PairKernel;
 use crate::counters::{Counters, PhaseTimes};
 use crate::error::EngineError;
-use crate::integrate::{start_chunk, ChunkState, PassSummary, StartStep};
+use crate::integrate::{account, start_chunk, ChunkState, PassSummary, StartStep};
 use crate::materials::{MaterialTable, PairMatrix};
 use crate::particles::{ParticleSpec, Particles};
 use crate::walls::contacts::{MeshCandidates, PlaneCandidates, WallContacts};
@@ -98,6 +99,11 @@ pub struct Simulation<L: ContactLaw = HertzMindlinJkr> {
     pub(crate) counters: Counters,
     /// The pair loop's kernel (not state: every kernel gives the same bits).
     pub(crate) kernel: PairKernel,
+    /// The clumps' rigid bodies (empty without clumps).
+    pub(crate) bodies: Bodies,
+    /// Registered clump shapes (not state: only insertion reads them).
+    pub(crate) clump_shapes: Vec<ClumpTemplate>,
+    pub(crate) next_body_id: u64,
 }
 
 impl<L: ContactLaw> Simulation<L> {
@@ -137,6 +143,9 @@ impl<L: ContactLaw> Simulation<L> {
             cell_size: 0.0,
             begun: None,
             counters: Counters::default(),
+            bodies: Bodies::default(),
+            clump_shapes: Vec::new(),
+            next_body_id: 0,
         })
     }
 
@@ -371,6 +380,12 @@ impl<L: ContactLaw> Simulation<L> {
     /// Validates the set-up, chooses the time step, builds the neighbour
     /// list and evaluates the initial forces. Called by the first step.
     pub fn prepare(&mut self) -> Result<(), EngineError> {
+        if self.config.symmetry.is_some() && !self.bodies.is_empty() {
+            return Err(EngineError::config(
+                "symmetry",
+                "a plane of symmetry mirrors spheres, not clumps: use walls or a periodic axis with clumps",
+            ));
+        }
         let p = &self.particles;
         for i in 0..p.len() {
             if !self.config.domain.contains(&p.position[i]) {
@@ -415,6 +430,7 @@ impl<L: ContactLaw> Simulation<L> {
         self.prepared = true;
         self.reset_forces();
         self.forces_then_kick(false, false);
+        self.bodies.gather(&self.particles, self.config.gravity);
         Ok(())
     }
 
@@ -616,7 +632,8 @@ impl<L: ContactLaw> Simulation<L> {
             Some(s) => s,
             None => {
                 let t0 = self.counters.start();
-                let s = self.start_pass();
+                let s =
+                    if self.bodies.is_empty() { self.start_pass() } else { self.start_pass_with_bodies() };
                 Counters::add(t0, &mut self.counters.times.first_pass);
                 if self.counters.enabled {
                     self.counters.times.first_passes += 1;
@@ -651,12 +668,15 @@ impl<L: ContactLaw> Simulation<L> {
             let p = &self.particles;
             let domain = self.config.domain;
             let regions = &self.config.removal_regions;
-            let keep: Vec<bool> = p
+            let mut keep: Vec<bool> = p
                 .position
                 .iter()
                 .map(|x| domain.contains(x) && !regions.iter().any(|g| g.contains(x)))
                 .collect();
-            self.removed += summary.leaving as u64;
+            if !self.bodies.is_empty() {
+                self.remove_whole_bodies(&mut keep);
+            }
+            self.removed += keep.iter().filter(|k| !**k).count() as u64;
             self.rebuild(false, Some(keep))?;
         } else if self.dirty || disp + wall_disp > 0.5 * self.skin {
             self.dirty = false;
@@ -669,7 +689,33 @@ impl<L: ContactLaw> Simulation<L> {
         if self.forces_then_kick(true, chain) {
             return self.check_finite();
         }
+        if !self.bodies.is_empty() {
+            // The bodies' second half kick; the members' velocities follow.
+            self.bodies.gather(&self.particles, self.config.gravity);
+            self.bodies.half_kick(0.5 * dt);
+            self.bodies.place_members(&mut self.particles, &self.config.domain, false);
+        }
         Ok(())
+    }
+
+    /// A step's first pass with clumps: the bodies' half kick and drift,
+    /// the spheres' pass (which also resets every force to gravity), the
+    /// members placed from their bodies, and the pass's bookkeeping made
+    /// again over the placed positions.
+    fn start_pass_with_bodies(&mut self) -> PassSummary {
+        self.bodies.half_kick(0.5 * self.dt);
+        self.bodies.drift(self.dt, &self.config.domain);
+        self.start_pass();
+        self.bodies.place_members(&mut self.particles, &self.config.domain, true);
+        let p = &self.particles;
+        let start = start_step(&self.config, self.dt, &self.neighbors, p.len());
+        (0..p.len())
+            .map(|i| {
+                let mut out = PassSummary::default();
+                account(&start, i, &p.position[i], &p.velocity[i], &p.omega[i], &mut out);
+                out
+            })
+            .fold(PassSummary::default(), PassSummary::merge)
     }
 
     /// A step's first pass over every particle ([`start_chunk`]), chunk
@@ -689,6 +735,27 @@ impl<L: ContactLaw> Simulation<L> {
                 start_chunk(&start, c * PASS_CHUNK, state)
             })
             .reduce(PassSummary::default, PassSummary::merge)
+    }
+
+    /// A clump leaves whole: when one member leaves, every member does, and
+    /// the body with them (the members' body indices are renumbered).
+    fn remove_whole_bodies(&mut self, keep: &mut [bool]) {
+        let p = &mut self.particles;
+        let mut keep_body = vec![true; self.bodies.len()];
+        for i in 0..p.len() {
+            if !keep[i] && p.body[i] != NO_BODY {
+                keep_body[p.body[i] as usize] = false;
+            }
+        }
+        for i in 0..p.len() {
+            if p.body[i] != NO_BODY && !keep_body[p.body[i] as usize] {
+                keep[i] = false;
+            }
+        }
+        let map = self.bodies.retain(&keep_body);
+        for b in p.body.iter_mut().filter(|b| **b != NO_BODY) {
+            *b = map[*b as usize];
+        }
     }
 
     /// Stops with the first particle (in index order) whose state is not finite.
@@ -720,8 +787,9 @@ impl<L: ContactLaw> Simulation<L> {
     /// per loop, which cost 10 % of a 2 000-particle collapse.
     pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
         let out = rayon::scope(|_| {
+            let chain = self.bodies.is_empty();
             for k in 0..n {
-                self.advance(k + 1 < n)?;
+                self.advance(chain && k + 1 < n)?;
             }
             Ok(())
         });
@@ -737,7 +805,7 @@ impl<L: ContactLaw> Simulation<L> {
         let out = rayon::scope(|_| {
             while self.time + 0.5 * self.dt < t_end {
                 // Exactly the loop's test after this step's `time += dt`.
-                let chain = (self.time + self.dt) + 0.5 * self.dt < t_end;
+                let chain = self.bodies.is_empty() && (self.time + self.dt) + 0.5 * self.dt < t_end;
                 self.advance(chain)?;
             }
             Ok(())

@@ -354,10 +354,12 @@ fn candidates(inp: &BuildInput<'_>, i: usize, out: &mut Vec<u32>) {
     let xi = p.position[i];
     let ri = p.radius[i];
     let mi = p.material[i];
+    // Two spheres of one clump never interact.
+    let bi = p.body.get(i).copied().unwrap_or(crate::NO_BODY);
     inp.grid.for_each_neighbour_cell(inp.grid.coords(&xi), |cell| {
         for &j in inp.grid.cell(cell) {
             let ju = j as usize;
-            if ju <= i {
+            if ju <= i || (bi != crate::NO_BODY && p.body[ju] == bi) {
                 continue;
             }
             let cut = ri + p.radius[ju] + inp.matrix.gap(mi, p.material[ju]) + inp.skin;

@@ -63,6 +63,11 @@ struct State {
     /// checkpoints written before it adapted: the default order.
     #[serde(default)]
     grid_order: Option<[usize; 3]>,
+    /// Absent from checkpoints written before clumps: none.
+    #[serde(default)]
+    bodies: crate::clumps::Bodies,
+    #[serde(default)]
+    next_body_id: u64,
 }
 
 impl<L: ContactLaw> Simulation<L> {
@@ -96,6 +101,8 @@ impl<L: ContactLaw> Simulation<L> {
             gap_radius: self.gap_radius,
             cell_size: self.cell_size,
             grid_order: self.grid.as_ref().map(|g| g.order),
+            bodies: self.bodies.clone(),
+            next_body_id: self.next_body_id,
         };
         let name = path.display().to_string();
         let text = serde_json::to_vec(&state)
@@ -154,6 +161,8 @@ impl<L: ContactLaw> Simulation<L> {
         sim.skin = s.skin;
         sim.gap_radius = s.gap_radius;
         sim.cell_size = s.cell_size;
+        sim.bodies = s.bodies;
+        sim.next_body_id = s.next_body_id;
         sim.prepared = true;
         sim.checked_ids = s.next_id;
         Ok(sim)
