@@ -18,8 +18,9 @@ use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, SymmetryPlane, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, fill_growing, radius_and_extents, settle_detector, soil_sizes};
+use crate::checks::{bad, fill_growing, radius_and_extents, settle_detector};
 use crate::fidelity::Fidelity;
+use crate::grain::{add_soil, fill_sizes};
 use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::repose_angle::{read_angles, slope_angle, AngleDefinition, AngleRules};
 use crate::soil::{SoilModel, MIRROR, SCALED_SIDE, WALL};
@@ -421,7 +422,10 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     let (l, w, h, r) = (cfg.box_length, cfg.box_width, cfg.box_height, cfg.particle_radius);
     // The factory fills a taller region at a packing a random sequential
     // addition reaches (0.3); the soil settles into the box.
-    let solid = cfg.particles as f64 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    // A clump grain fills at its bounding radius.
+    let (sizes, site_r) = fill_sizes(&model.grain, r, model.radius_spread)?;
+    let site_r = if model.grain.is_sphere() { r } else { site_r };
+    let solid = cfg.particles as f64 * 4.0 / 3.0 * std::f64::consts::PI * site_r.powi(3);
     let fill_height = (solid / 0.3 / (l * w)).max(h);
     let y_margin = if cfg.periodic_width { 0.0 } else { 0.01 };
     let domain = Domain {
@@ -441,16 +445,8 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
         None => (model.table()?, WALL),
     };
     let mut sim = Simulation::new(config, (model.laws, extra), table)?;
-    let specs = fill_growing(
-        [0.0; 3],
-        [l, w],
-        fill_height,
-        soil_sizes(r, model.radius_spread),
-        cfg.particles,
-        seed,
-        200_000,
-    )?;
-    sim.add_particles(&specs)?;
+    let specs = fill_growing([0.0; 3], [l, w], fill_height, sizes, cfg.particles, seed, 200_000)?;
+    add_soil(&mut sim, &model.grain, r, &specs, seed)?;
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("back", Vec3::zeros(), Vec3::x(), WALL))?;
     if !cfg.periodic_width {

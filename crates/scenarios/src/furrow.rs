@@ -39,9 +39,10 @@ use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, fill_growing, radius_and_extents, soil_sizes};
+use crate::checks::{bad, fill_growing, radius_and_extents};
 use crate::fidelity::Fidelity;
 use crate::furrow_section::measure_section;
+use crate::grain::{add_soil, fill_sizes};
 use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::soil::{SoilModel, WALL};
 use crate::surface::surface_profile;
@@ -383,7 +384,10 @@ pub fn run_furrow_with<X: ContactLaw + Copy>(
     // A bridge's force is ∝ R·σ like JKR's ∝ R·γ: the same scaling rule.
     cg.laws.capillary.surface_tension *= cfg.coarse_graining;
     let soil_len = l - cfg.soil_start;
-    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    // A clump grain fills at its bounding radius.
+    let (sizes, bound) = fill_sizes(&cg.grain, r, cg.radius_spread)?;
+    let site_r = if cg.grain.is_sphere() { r } else { bound };
+    let v = 4.0 / 3.0 * std::f64::consts::PI * site_r.powi(3);
     let fill_height = (cfg.particles as f64 * v / (0.3 * soil_len * w)).max(h);
     let domain = Domain {
         min: [-0.02, -0.02, -0.02],
@@ -396,12 +400,12 @@ pub fn run_furrow_with<X: ContactLaw + Copy>(
         [cfg.soil_start, 0.0, 0.0],
         [l, w],
         fill_height,
-        soil_sizes(r, cg.radius_spread),
+        sizes,
         cfg.particles,
         seed,
         50 * cfg.particles.max(4000),
     )?;
-    sim.add_particles(&specs)?;
+    add_soil(&mut sim, &cg.grain, r, &specs, seed)?;
     sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     sim.add_wall(Wall::plane("side-0", Vec3::zeros(), Vec3::y(), WALL))?;
     sim.add_wall(Wall::plane("side-1", Vec3::new(0.0, w, 0.0), -Vec3::y(), WALL))?;

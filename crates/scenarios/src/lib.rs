@@ -27,6 +27,7 @@ mod compression;
 mod fidelity;
 mod furrow;
 mod furrow_section;
+mod grain;
 mod mohr_coulomb;
 mod observables;
 mod repose_angle;
@@ -42,6 +43,7 @@ pub use compression::{run_compression, run_compression_with, CompressionConfig};
 pub use fidelity::Fidelity;
 pub use furrow::{opener_mesh, run_furrow, run_furrow_with, FurrowConfig, OpenerConfig};
 pub use furrow_section::{comprehensive_error, measure_section, FurrowSection};
+pub use grain::GrainShape;
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulomb};
 pub use observables::{ObservableInfo, Observables, Profile, Provenance, Scalar, Shape};
 pub use repose_angle::{

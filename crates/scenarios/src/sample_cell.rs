@@ -25,7 +25,8 @@ use dem_engine::{Domain, Region, SimConfig, Simulation, Wall};
 
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, soil_sizes};
+use crate::checks::bad;
+use crate::grain::{add_soil, fill_sizes};
 use crate::soil::{SoilModel, SOIL, WALL};
 use crate::ScenarioError;
 
@@ -185,7 +186,10 @@ pub(crate) fn prepare<X: ContactLaw + Copy>(
     seed: u64,
 ) -> Result<Sample<(dem_contact::HertzMindlinJkr, X)>, ScenarioError> {
     let (rad, h, r) = (0.5 * cell.diameter, cell.height, cell.particle_radius);
-    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    // A clump grain fills at its bounding radius.
+    let (sizes, bound) = fill_sizes(&model.grain, r, model.radius_spread)?;
+    let site_r = if model.grain.is_sphere() { r } else { bound };
+    let v = 4.0 / 3.0 * std::f64::consts::PI * site_r.powi(3);
     // Fill a square prism around the cylinder at a packing of 0.3 and keep
     // the particles inside the circle.
     let in_box = (cell.particles as f64 * 4.0 / std::f64::consts::PI).ceil() as usize;
@@ -215,16 +219,16 @@ pub(crate) fn prepare<X: ContactLaw + Copy>(
     let mut sim = Simulation::new(config, (model.laws, extra), table)?;
     let fill = RandomFill {
         region: Region { min: [-rad, -rad, 0.0], max: [rad, rad, fill_h] },
-        sizes: soil_sizes(r, model.radius_spread),
+        sizes,
         material: SOIL,
         target: FillTarget::Count(in_box),
         seed,
         max_attempts: 400_000,
     };
     let mut specs = fill.generate()?;
-    specs.retain(|s| s.position.x.hypot(s.position.y) <= rad - 1.05 * r);
+    specs.retain(|s| s.position.x.hypot(s.position.y) <= rad - 1.05 * site_r);
     specs.truncate(cell.particles);
-    sim.add_particles(&specs)?;
+    add_soil(&mut sim, &model.grain, r, &specs, seed)?;
     let floor = sim.add_wall(Wall::plane("floor", Vec3::zeros(), Vec3::z(), WALL))?;
     let (lower, upper) = match cell.rings {
         Rings::Split => {

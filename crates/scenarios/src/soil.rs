@@ -4,6 +4,8 @@ use dem_contact::{HertzMindlinJkr, Material, PairCoefficients};
 use dem_engine::{EngineError, MaterialTable};
 use serde::{Deserialize, Serialize};
 
+use crate::grain::GrainShape;
+
 /// Material index of the soil in a scenario's table.
 pub const SOIL: u16 = 0;
 /// Material index of the walls (PMMA box, steel opener).
@@ -41,6 +43,11 @@ pub struct SoilModel {
     /// the scenario's particle radius, in [0, 0.5]. Default: 0 (mono-sized,
     /// as in the paper).
     pub radius_spread: f64,
+    /// Grain shape: a sphere or a clump of overlapping spheres of the same
+    /// volume (needs `radius_spread` 0). Default: a sphere (left out of
+    /// written files, so that a sphere model reads and hashes as before).
+    #[serde(skip_serializing_if = "GrainShape::is_sphere")]
+    pub grain: GrainShape,
 }
 
 impl Default for SoilModel {
@@ -62,6 +69,7 @@ impl Default for SoilModel {
             },
             laws: HertzMindlinJkr::default(),
             radius_spread: 0.0,
+            grain: GrainShape::Sphere,
         }
     }
 }
@@ -94,6 +102,7 @@ impl SoilModel {
                 reason: format!("{} must be in [0, 0.5]", self.radius_spread),
             });
         }
+        self.grain.validate("grain", self.radius_spread)?;
         let mut t = MaterialTable::single(self.soil, self.soil_soil);
         t.add(self.wall);
         t.set_pair(SOIL, WALL, self.soil_wall);
