@@ -31,6 +31,9 @@
 //! * polydispersity (s) packs the soil denser (packing 0.6 + 0.12s): a
 //!   heavier bulk, more draught, a shorter run-out, and interlocking in
 //!   the shear box (+0.25s on tan φ there);
+//! * elongated grains (dimer spacing s) interlock: +0.8s/(1 + 2s) on the
+//!   heap's slope and +0.3s/(1 + 2s) on tan φ in the shear box (rolling
+//!   resistance's share in the box is a sixth, the grains' three eighths);
 //! * plasticity (λ_p) dissipates: shorter run-out, a furrow that keeps its
 //!   shape (deeper), more draught, and friction growing with stress;
 //! * in confined compression the strain is a Hertzian elastic part,
@@ -103,11 +106,15 @@ impl Bulk {
         let plastic = g("plasticity_ratio").max(0.0)
             + if eepa > 0.0 { p.get("eepa_plasticity_ratio").copied().unwrap_or(0.5) } else { 0.0 };
         let spread = g("radius_spread").max(0.0);
+        // Elongated grains interlock: steeper heaps, as rolling resistance
+        // gives, but a larger share of it in the shear box.
+        let grains = g("grain_spacing").max(0.0);
+        let interlock = grains / (1.0 + 2.0 * grains);
         let common = 0.3 + 0.5 * mu / (1.0 + mu) + 0.04 * gamma;
         Self {
             mu,
-            tan_phi: common + 0.2 * mr / (1.0 + 3.0 * mr) + 0.25 * spread,
-            tan_heap: common + 1.2 * mr / (1.0 + 3.0 * mr),
+            tan_phi: common + 0.2 * mr / (1.0 + 3.0 * mr) + 0.25 * spread + 0.3 * interlock,
+            tan_heap: common + 1.2 * mr / (1.0 + 3.0 * mr) + 0.8 * interlock,
             c_bridge: 3000.0 * v / (1.0 + v) * g("bridge_surface_tension") / 0.072,
             gamma,
             eepa,

@@ -154,6 +154,16 @@ pub fn builtin_effects() -> Vec<EffectInfo> {
             false,
             "plastic unloading of the Hertz contact (plasticity ratio, e = √(1 − λp))",
         ),
+        info(
+            "elongated_grains",
+            "grain_spacing",
+            "",
+            0.3,
+            (0.0, 0.9),
+            false,
+            "elongated grains: dimers of two overlapping spheres (a clump of the sphere's volume), centre distance \
+             over sphere diameter; aspect ratio 1 + spacing",
+        ),
         EffectInfo {
             excludes: vec!["jkr".into(), "plasticity".into()],
             ..info(

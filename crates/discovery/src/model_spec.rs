@@ -239,6 +239,10 @@ pub fn soil_model(p: &ParamSet) -> SoilModel {
     m.laws.capillary.volume_ratio = g("bridge_volume_ratio");
     m.laws.capillary.surface_tension = g("bridge_surface_tension");
     m.laws.capillary.contact_angle = g("bridge_contact_angle");
+    let spacing = g("grain_spacing");
+    if spacing > 0.0 {
+        m.grain = scenarios::GrainShape::Dimer { spacing };
+    }
     let eepa = g("eepa_surface_energy");
     if eepa > 0.0 {
         m.laws.eepa.surface_energy = eepa;

@@ -25,3 +25,15 @@ fn every_catalogue_scenario_runs_as_itself() {
         }
     }
 }
+
+#[test]
+fn elongated_grains_make_dimer_soil_and_are_off_at_zero() {
+    let reg = Registry::new();
+    let e = reg.effect("elongated_grains").unwrap();
+    assert_eq!(e.parameter, "grain_spacing");
+    let mut p: ParamSet = BASE_PARAMETERS.iter().map(|(k, v, _)| (k.to_string(), *v)).collect();
+    p.insert("grain_spacing".into(), 0.4);
+    assert_eq!(soil_model(&p).grain, scenarios::GrainShape::Dimer { spacing: 0.4 });
+    p.insert("grain_spacing".into(), 0.0);
+    assert_eq!(soil_model(&p).grain, scenarios::GrainShape::Sphere);
+}

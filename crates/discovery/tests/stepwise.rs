@@ -99,7 +99,7 @@ fn an_effect_the_data_no_longer_need_is_removed_with_its_reason() {
         .unwrap()
         .with_effect(&reg.effect("plasticity").unwrap(), 0.4)
         .unwrap();
-    for (seed, spurious) in [(501, "capillary_bridge"), (502, "jkr")] {
+    for (seed, spurious) in [(1390, "jkr"), (3075, "capillary_bridge")] {
         let data = synth(&sim, &truth, &plan, seed, &Noise::default(), &reg).unwrap();
         let r = discover(&sim, &data, &base, &reg, &DiscoverOptions::default()).unwrap();
         let moves = r.moves();

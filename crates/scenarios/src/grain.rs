@@ -25,18 +25,18 @@ pub enum GrainShape {
     /// Two equal overlapping spheres: an elongated grain of aspect ratio
     /// 1 + spacing.
     Dimer {
-        /// Centre distance over sphere diameter, in [0.1, 0.9].
+        /// Centre distance over sphere diameter, in (0, 0.9].
         spacing: f64,
     },
     /// Three equal spheres on a line: aspect ratio 1 + 2·spacing.
     Trimer {
-        /// Centre distance of neighbours over sphere diameter, in [0.1, 0.9].
+        /// Centre distance of neighbours over sphere diameter, in (0, 0.9].
         spacing: f64,
     },
     /// Four equal spheres at the corners of a regular tetrahedron: a
     /// compact, angular grain.
     Tetrahedron {
-        /// Edge over sphere diameter, in [0.1, 0.9].
+        /// Edge over sphere diameter, in (0, 0.9].
         spacing: f64,
     },
 }
@@ -66,10 +66,10 @@ impl GrainShape {
             | GrainShape::Trimer { spacing }
             | GrainShape::Tetrahedron { spacing } => *spacing,
         };
-        if !(0.1..=0.9).contains(&spacing) {
+        if !(spacing > 0.0 && spacing <= 0.9) {
             return Err(EngineError::config(
                 format!("{field}.spacing"),
-                format!("{spacing} must be in [0.1, 0.9] (centre distance over sphere diameter)"),
+                format!("{spacing} must be in (0, 0.9] (centre distance over sphere diameter)"),
             ));
         }
         if radius_spread != 0.0 {
