@@ -355,6 +355,15 @@ pub fn markdown(map: &ReposeMap) -> String {
         c.band_deg.0,
         c.band_deg.1
     );
+    let grain = &c.base_model.grain;
+    if !grain.is_sphere() {
+        let _ = writeln!(
+            s,
+            "Grains: {} (a clump of the sphere's volume; the Bond number is the sphere's at the same surface \
+             energy).\n",
+            grain.label()
+        );
+    }
     for f in &map.findings {
         let _ = writeln!(s, "- {f}");
     }
