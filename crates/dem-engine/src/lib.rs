@@ -45,6 +45,7 @@ pub mod observe;
 mod particles;
 mod region;
 mod simulation;
+mod simulation_clumps;
 pub mod walls;
 
 pub use broad_phase::grid::Grid;

@@ -18,9 +18,9 @@ use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, SymmetryPlane, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, fill_growing, radius_and_extents, settle_detector};
+use crate::checks::{bad, fill_growing, fill_sizes, radius_and_extents, settle_detector};
 use crate::fidelity::Fidelity;
-use crate::grain::{add_soil, fill_sizes};
+use crate::grain::add_soil;
 use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::repose_angle::{read_angles, slope_angle, AngleDefinition, AngleRules};
 use crate::soil::{SoilModel, MIRROR, SCALED_SIDE, WALL};

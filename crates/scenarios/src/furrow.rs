@@ -39,10 +39,10 @@ use dem_engine::walls::TriMesh;
 use dem_engine::{Domain, SimConfig, Simulation, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{bad, fill_growing, radius_and_extents};
+use crate::checks::{bad, fill_growing, fill_sizes, radius_and_extents};
 use crate::fidelity::Fidelity;
 use crate::furrow_section::measure_section;
-use crate::grain::{add_soil, fill_sizes};
+use crate::grain::add_soil;
 use crate::observables::{profile, scalar, ObservableInfo, Observables, Profile, Provenance};
 use crate::soil::{SoilModel, WALL};
 use crate::surface::surface_profile;

@@ -159,16 +159,3 @@ pub(crate) fn add_soil<L: ContactLaw>(
     sim.add_clumps(&specs)?;
     Ok(())
 }
-
-/// The sizes a fill draws its sites from, and the sites' largest radius:
-/// the soil's own for spheres, the bounding radius for a clump grain.
-pub(crate) fn fill_sizes(
-    grain: &GrainShape,
-    r: f64,
-    radius_spread: f64,
-) -> Result<(dem_engine::insertion::SizeDistribution, f64), EngineError> {
-    Ok(match grain.clump(r)? {
-        None => (crate::checks::soil_sizes(r, radius_spread), r * (1.0 + radius_spread)),
-        Some((_, bound)) => (dem_engine::insertion::SizeDistribution::Mono { radius: bound }, bound),
-    })
-}

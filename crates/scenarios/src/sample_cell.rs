@@ -25,8 +25,8 @@ use dem_engine::{Domain, Region, SimConfig, Simulation, Wall};
 
 use serde::{Deserialize, Serialize};
 
-use crate::checks::bad;
-use crate::grain::{add_soil, fill_sizes};
+use crate::checks::{bad, fill_sizes};
+use crate::grain::add_soil;
 use crate::soil::{SoilModel, SOIL, WALL};
 use crate::ScenarioError;
 
