@@ -199,13 +199,6 @@ impl Particles {
 
     /// Keeps only particles for which `keep[i]` is true, in order.
     pub(crate) fn retain(&mut self, keep: &[bool]) {
-        fn keep_only<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
-            let mut k = 0;
-            v.retain(|_| {
-                k += 1;
-                keep[k - 1]
-            });
-        }
         keep_only(&mut self.position, keep);
         keep_only(&mut self.velocity, keep);
         keep_only(&mut self.omega, keep);
@@ -240,4 +233,13 @@ impl Particles {
     pub fn momentum(&self) -> Vec3 {
         (0..self.len()).map(|i| self.velocity[i] * self.mass[i]).sum()
     }
+}
+
+/// Keeps the entries `i` of `v` with `keep[i]`, in order.
+pub(crate) fn keep_only<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut k = 0;
+    v.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
 }

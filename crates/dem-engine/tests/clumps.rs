@@ -86,10 +86,10 @@ fn an_overlapping_dimer_has_the_union_s_volume_and_moments() {
     assert!(rel(p.moments[1], transverse) < 2e-3, "transverse {} vs {transverse}", p.moments[1]);
     assert!(rel(p.moments[2], transverse) < 2e-3, "transverse {} vs {transverse}", p.moments[2]);
     // The body frame: origin at the centre, the spheres on the first axis.
-    for (o, sign) in p.offsets.iter().zip([-1.0, 1.0]) {
+    for o in &p.offsets {
         assert!((o.x.abs() - h).abs() < 1e-12 && o.y.abs() < 1e-12 && o.z.abs() < 1e-12, "{o:?}");
-        let _ = sign;
     }
+    assert!(p.offsets[0].x * p.offsets[1].x < 0.0, "one sphere each side of the centre");
     assert!(p.centre.norm() < 1e-6 * R);
 }
 

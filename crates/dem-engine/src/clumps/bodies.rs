@@ -21,7 +21,7 @@ use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
 
 use crate::domain::Domain;
-use crate::particles::Particles;
+use crate::particles::{keep_only, Particles};
 
 /// A particle that belongs to no body.
 pub const NO_BODY: u32 = u32::MAX;
@@ -124,13 +124,6 @@ impl Bodies {
                 map[b] = k;
                 k += 1;
             }
-        }
-        fn keep_only<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
-            let mut k = 0;
-            v.retain(|_| {
-                k += 1;
-                keep[k - 1]
-            });
         }
         keep_only(&mut self.position, keep);
         keep_only(&mut self.velocity, keep);
