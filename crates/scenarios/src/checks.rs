@@ -103,15 +103,16 @@ pub(crate) fn fill_growing(
     }
 }
 
-/// The sizes a fill draws its sites from, and the sites' largest radius:
-/// the soil's own for spheres, the bounding radius for a clump grain.
+/// The sizes a fill draws its sites from, and the radius a site stands
+/// for in the fill's volume estimate: the soil's mean radius for spheres,
+/// the bounding radius for a clump grain.
 pub(crate) fn fill_sizes(
     grain: &crate::grain::GrainShape,
     r: f64,
     radius_spread: f64,
 ) -> Result<(dem_engine::insertion::SizeDistribution, f64), dem_engine::EngineError> {
     Ok(match grain.clump(r)? {
-        None => (soil_sizes(r, radius_spread), r * (1.0 + radius_spread)),
+        None => (soil_sizes(r, radius_spread), r),
         Some((_, bound)) => (dem_engine::insertion::SizeDistribution::Mono { radius: bound }, bound),
     })
 }

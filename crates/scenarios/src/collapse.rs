@@ -424,7 +424,6 @@ pub fn run_collapse_with<X: ContactLaw + Copy>(
     // addition reaches (0.3); the soil settles into the box.
     // A clump grain fills at its bounding radius.
     let (sizes, site_r) = fill_sizes(&model.grain, r, model.radius_spread)?;
-    let site_r = if model.grain.is_sphere() { r } else { site_r };
     let solid = cfg.particles as f64 * 4.0 / 3.0 * std::f64::consts::PI * site_r.powi(3);
     let fill_height = (solid / 0.3 / (l * w)).max(h);
     let y_margin = if cfg.periodic_width { 0.0 } else { 0.01 };

@@ -385,8 +385,7 @@ pub fn run_furrow_with<X: ContactLaw + Copy>(
     cg.laws.capillary.surface_tension *= cfg.coarse_graining;
     let soil_len = l - cfg.soil_start;
     // A clump grain fills at its bounding radius.
-    let (sizes, bound) = fill_sizes(&cg.grain, r, cg.radius_spread)?;
-    let site_r = if cg.grain.is_sphere() { r } else { bound };
+    let (sizes, site_r) = fill_sizes(&cg.grain, r, cg.radius_spread)?;
     let v = 4.0 / 3.0 * std::f64::consts::PI * site_r.powi(3);
     let fill_height = (cfg.particles as f64 * v / (0.3 * soil_len * w)).max(h);
     let domain = Domain {

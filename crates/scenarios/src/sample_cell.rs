@@ -187,8 +187,7 @@ pub(crate) fn prepare<X: ContactLaw + Copy>(
 ) -> Result<Sample<(dem_contact::HertzMindlinJkr, X)>, ScenarioError> {
     let (rad, h, r) = (0.5 * cell.diameter, cell.height, cell.particle_radius);
     // A clump grain fills at its bounding radius.
-    let (sizes, bound) = fill_sizes(&model.grain, r, model.radius_spread)?;
-    let site_r = if model.grain.is_sphere() { r } else { bound };
+    let (sizes, site_r) = fill_sizes(&model.grain, r, model.radius_spread)?;
     let v = 4.0 / 3.0 * std::f64::consts::PI * site_r.powi(3);
     // Fill a square prism around the cylinder at a packing of 0.3 and keep
     // the particles inside the circle.
